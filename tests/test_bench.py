@@ -23,6 +23,16 @@ from scorpion_mjx.bench import report
 HAVE_PYBULLET = importlib.util.find_spec("pybullet") is not None
 
 
+def _model_substeps() -> int:
+    from scorpion_mjx.envs import EnvConfig, load_model, substeps_for
+    from scorpion_mjx.task import TaskConfig
+
+    return substeps_for(load_model(None, EnvConfig()), TaskConfig())
+
+
+MODEL_SUBSTEPS = _model_substeps()
+
+
 def quick_case(engine: str, num_envs: int = 2, **extra) -> dict:
     case = {"engine": engine, "num_envs": num_envs, "control_steps": 2, "min_time_s": 0.0}
     case.update(extra)
@@ -35,7 +45,7 @@ def assert_sane(rec: dict, engine: str, num_envs: int) -> None:
     assert rec["num_envs"] == num_envs
     assert rec["env_steps_per_s"] > 0 and math.isfinite(rec["env_steps_per_s"])
     assert rec["physics_steps_per_s"] == pytest.approx(rec["env_steps_per_s"] * rec["substeps"])
-    assert rec["substeps"] == 20  # 0.1 s control step / 5 ms timestep
+    assert rec["substeps"] == MODEL_SUBSTEPS  # 0.1 s control step / the model's timestep
     assert rec["nan_count"] == 0
     assert rec["compile_s"] >= 0
     assert rec["peak_mem_bytes"] > 0
@@ -116,7 +126,7 @@ def test_pybullet_loop_closures_hold_while_walking():
         assert ctrl[0] == pytest.approx(3.5)
         worst = 0.0
         for _ in range(10):  # 10 control steps of 0.1 s
-            sim.step(ctrl, substeps=20)
+            sim.step(ctrl, substeps=MODEL_SUBSTEPS)
             worst = max(worst, float(sim.loop_gaps().max()))
         assert worst < 5e-3, f"loop gap {1000 * worst:.2f} mm"
         x1 = sim.base_position()

@@ -99,6 +99,28 @@ def test_reset_jit_vmap(sims, backend):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+def test_reset_without_forward_steps_like_a_full_reset(sims, backend):
+    """``reset(rng, forward=False)`` (the training auto-reset's path) gives the same obs,
+    metrics and next step as a full reset: the observation needs only qpos, and a step starts
+    with a forward pass."""
+    sim = sims(backend)
+    keys = jax.random.split(jax.random.PRNGKey(11), B)
+    full = sim.reset(keys)
+    lazy = jax.jit(jax.vmap(lambda k: sim.env.reset(k, forward=False)))(keys)
+    np.testing.assert_array_equal(np.asarray(lazy.obs), np.asarray(full.obs))
+    for name in ("distance_cm", "reward"):
+        np.testing.assert_array_equal(
+            np.asarray(lazy.metrics[name]), np.asarray(full.metrics[name])
+        )
+    action = jnp.asarray(np.tile([[0.7, -0.4, 0.2]], (B, 1)))
+    a, b = sim.step(full, action), sim.step(lazy, action)
+    np.testing.assert_allclose(np.asarray(b.obs), np.asarray(a.obs), atol=1e-6)
+    np.testing.assert_allclose(
+        np.asarray(b.pipeline_state.qpos), np.asarray(a.pipeline_state.qpos), atol=1e-6
+    )
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_reward_and_obs_on_known_poses(sims, backend):
     sim = sims(backend)
     xy = np.array([[30.0, -40.0], [-100.0, 100.0], [0.0, 0.0], [55.0, 12.0]])
@@ -373,8 +395,11 @@ def test_backend_trajectory_matches_c_mujoco(
 def test_backends_give_the_same_transitions(sims, c_reference, model_path):
     """One control step from the same (C reference) states on both backends agrees.
 
-    Tolerances: base position within 3 mm (measured on the scorpion: <= 1.2 mm), hence reward
-    within 6e-4 (3 mm = 0.3 cm at 2e-3 per cm), observation within 0.02, same ``done``.
+    Tolerances: base position within 5 mm, hence reward within 1e-3 (5 mm = 0.5 cm at 2e-3
+    per cm), observation within 0.02, same ``done``. Measured on the scorpion: 3.9 mm for the
+    spin-up from rest (step 0, both motors from 0 to 2.8 rad/s within the step), <= 1.6 mm
+    later, at the 1/150 s timestep (at 1/200 s it was <= 1.2 mm): MJX lacks the J̇·v term of
+    the loop constraints, which matters most in that transient.
     """
     ref_q, ref_v = c_reference
     acts = _actions(model_path)
@@ -392,11 +417,11 @@ def test_backends_give_the_same_transitions(sims, c_reference, model_path):
         nx = mx.step(sx, jnp.asarray(acts[k]))
         qc, qx = np.asarray(nc.pipeline_state.qpos), np.asarray(nx.pipeline_state.qpos)
         errs.append(np.abs(qc - qx)[:, a : a + 3].max())
-        np.testing.assert_allclose(np.asarray(nc.reward), np.asarray(nx.reward), atol=6e-4)
+        np.testing.assert_allclose(np.asarray(nc.reward), np.asarray(nx.reward), atol=1e-3)
         np.testing.assert_allclose(np.asarray(nc.obs), np.asarray(nx.obs), atol=2e-2)
         np.testing.assert_array_equal(np.asarray(nc.done), np.asarray(nx.done))
     print(
         "\none-step base position differences mujoco vs mjx (mm):",
         np.round(np.array(errs) * 1e3, 3),
     )
-    assert max(errs) < 3e-3
+    assert max(errs) < 5e-3

@@ -30,7 +30,9 @@ import numpy as np
 
 #: Max force (N) of each loop-closing point-to-point constraint.
 LOOP_MAX_FORCE = 1000.0
-SOLVER_ITERATIONS = 50
+#: PyBullet's sequential-impulse iterations per step. At the model's 1/150 s timestep 50 left
+#: a loop gap of 5.6 mm after 1 s of walking; 100 keeps it under the test's 5 mm.
+SOLVER_ITERATIONS = 100
 
 
 def _floats(text: str | None, n: int = 3) -> np.ndarray:

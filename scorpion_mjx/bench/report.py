@@ -195,7 +195,7 @@ def plot(records: list[dict[str, Any]], path: str | os.PathLike) -> Path | None:
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")
     ax.set_xlabel("parallel envs (num_envs)")
-    ax.set_ylabel("physics steps / s (5 ms each)")
+    ax.set_ylabel("physics steps / s")
     ax.set_title("Scorpion (45 dof, 20 loop closures): physics throughput")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
@@ -249,7 +249,8 @@ INTRO = """\
 # Benchmarks
 
 Rollout throughput of the scorpion (`models/mjcf/scene.xml`: 45 dof, 20 equality `connect` loop
-closures, floor-only contacts, 5 ms timestep, i.e. 20 physics substeps per 0.1 s control step)
+closures, floor-only contacts; timestep 1/150 s, i.e. 15 physics substeps per 0.1 s control
+step, since the second session: each device section says the substeps its records ran at)
 on every engine the project can run, from the same random starts (`env.reset`) under the same
 seeded action stream (policy actions in [-1, 1]^3 held for each control step and mapped to
 actuator controls by `task.action_to_controls`).
@@ -331,6 +332,12 @@ def render_markdown(
             f"- versions: {_versions(recs)}",
             f"- files: {', '.join(sorted({str(r.get('source', '?')) for r in recs}))}",
         ]
+        subs = sorted({int(r["substeps"]) for r in recs if r.get("substeps")})
+        if subs:
+            facts.append(
+                f"- physics substeps per 0.1 s env step: {', '.join(map(str, subs))} "
+                "(physics steps/s = env steps/s x substeps)"
+            )
         for note in sorted({r["note"] for r in recs if r.get("note")}):
             facts.append(f"- note: {note}")
         loads = [r["loadavg_1m"] for r in recs if isinstance(r.get("loadavg_1m"), int | float)]

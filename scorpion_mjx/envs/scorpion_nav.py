@@ -264,11 +264,18 @@ class ScorpionNav(brax_base.Env):
         )
 
     # ------------------------------------------------------------------- API
-    def reset(self, rng: jax.Array) -> State:
-        """A random start from ``task.start_pose`` (and a random waypoint if configured)."""
+    def reset(self, rng: jax.Array, forward: bool = True) -> State:
+        """A random start from ``task.start_pose`` (and a random waypoint if configured).
+
+        ``forward=False`` skips the forward pass: the observation, reward and metrics depend
+        only on ``qpos``, and ``step`` begins with a forward pass, so stepping the state gives
+        the same result. The training loop's auto-reset draws a fresh start for every env on
+        every step and keeps it only where an episode ended; without the forward pass that
+        costs a few array ops instead of one more physics solve per control step.
+        """
         rng, k_start, k_target = jax.random.split(rng, 3)
         target = self._draw_target(k_target)
-        return self._state(self._random_start(k_start), rng, target)
+        return self._state(self._random_start(k_start, forward=forward), rng, target)
 
     def reset_to(
         self,

@@ -59,6 +59,8 @@ HELP = {
     "max_devices": "use at most this many local devices ('none' = all)",
     "runs_root": "parent directory of run directories",
     "name": "run name (default: the preset's); the run dir is RUNS_ROOT/NAME-TIMESTAMP",
+    "max_wall_s": "wall-clock budget in seconds, compile included: end at the last eval that "
+    "fits it, then export and evaluate as usual ('none' = no limit)",
     "evaluate": "run scorpion_mjx.evaluation on the exported policy at the end (if present)",
 }
 _SKIP = {"preset"}

@@ -98,6 +98,11 @@ class TrainConfig:
     runs_root: str = "runs"
     #: Run name (default: the preset name).
     name: str | None = None
+    #: Wall-clock budget (s) for the whole run, setup and compile included; None = no limit.
+    #: Checked at each eval (where a checkpoint has just been written): the run ends there,
+    #: as if finished (export, evaluation), when one more eval interval would overrun it.
+    #: For fixed-time comparisons and for machines that are taken back after a time limit.
+    max_wall_s: float | None = None
     #: Run scorpion_mjx.evaluation.run_evaluation on the exported policy at the end (if the
     #: module exists).
     evaluate: bool = True
@@ -172,6 +177,8 @@ class TrainConfig:
             errs.append(f"activation={self.activation!r} not supported for export")
         if not self.policy_hidden_sizes or not self.value_hidden_sizes:
             errs.append("hidden sizes must be non-empty")
+        if self.max_wall_s is not None and not self.max_wall_s > 0:
+            errs.append(f"max_wall_s={self.max_wall_s} must be positive (or None)")
         if self.max_devices is not None and self.max_devices <= 0:
             errs.append("max_devices must be positive")
         if errs:

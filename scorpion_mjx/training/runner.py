@@ -55,6 +55,11 @@ class StopTraining(Exception):  # noqa: N818 - a control-flow signal, not an err
     """Raise from an ``on_eval`` callback to stop a run after its latest checkpoint."""
 
 
+class WallBudgetReached(StopTraining):
+    """Raised at an eval when ``max_wall_s`` would be overrun; the run ends as if finished."""
+
+
+
 # ----------------------------------------------------------------------------------------
 # environment
 # ----------------------------------------------------------------------------------------
@@ -91,6 +96,11 @@ def _training_wrap_fn():
     import jax.numpy as jnp
     from brax.envs.base import Wrapper
     from brax.envs.wrappers import training as brax_training
+
+    try:
+        from scorpion_mjx.envs.scorpion_nav import ScorpionNav
+    except ImportError:  # the training stack also runs on the pointmass env alone
+        ScorpionNav = ()  # noqa: N806  (isinstance(x, ()) is always False)
 
     class FinalDistanceWrapper(Wrapper):
         def __init__(self, env: Any, episode_length: int):
@@ -131,7 +141,13 @@ def _training_wrap_fn():
             state = state.replace(done=jnp.zeros_like(state.done))
             state = self.env.step(state, action)
             split = jax.vmap(jax.random.split)(state.info["reset_rng"])
-            fresh = self.env.reset(split[:, 1])
+            base = self.env.unwrapped
+            if isinstance(base, ScorpionNav):
+                # Only pipeline_state, obs and target_cm of the fresh draw are used: the
+                # scorpion env gives them without a forward pass (see ScorpionNav.reset).
+                fresh = jax.vmap(lambda k: base.reset(k, forward=False))(split[:, 1])
+            else:
+                fresh = self.env.reset(split[:, 1])
             state.info["reset_rng"] = split[:, 0]
 
             def where_done(x, y):
@@ -397,6 +413,17 @@ def run_training(
         row = logger(step, dict(metrics))
         if on_eval is not None:
             on_eval(offset + int(step), row, metrics)
+        if cfg.max_wall_s is not None and int(step) > 0:
+            # The next interval: its env steps at the training rate so far (compile excluded)
+            # plus one eval at the mean eval time so far.
+            rate_s = logger.train_s / max(logger.trained_steps, 1)
+            next_s = per_eval * rate_s + logger.eval_s / max(logger.calls, 1)
+            used = time.monotonic() - t_start
+            if used + next_s > cfg.max_wall_s:
+                raise WallBudgetReached(
+                    f"wall budget: {used:.0f}s used, another interval takes ~{next_s:.0f}s, "
+                    f"budget {cfg.max_wall_s:.0f}s"
+                )
 
     result_params, stopped = None, False
     if intervals_left == 0:
@@ -436,6 +463,10 @@ def run_training(
         try:
             with timer:
                 _, result_params, _ = ppo.train(**train_kwargs)
+        except WallBudgetReached as exc:
+            # A planned end: finish like a completed run (export, evaluation).
+            log(f"ending at {last_saved['step']:,} env steps: {exc}")
+            result_params = resolve_checkpoint(run_dir).params
         except StopTraining as exc:
             stopped = True
             log(
