@@ -113,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--control-steps",
         type=int,
         default=None,
-        help="control steps (0.1 s each, 20 physics steps) per timed call (default 20); fewer "
+        help="control steps (0.1 s each, 15 physics steps) per timed call (default 20); fewer "
         "at large batches, so that a call takes about --target-call-s (10 s)",
     )
     ap.add_argument(

@@ -29,7 +29,8 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     30-100x faster than MJX on a CPU. 64 envs, unroll 20, batch 64 x 8 minibatches = 512
     sequences (8 unrolls per env per update): 10,240 env steps per update, 4 epochs. On the CPU
     the rollout batch size barely changes env steps/s (~350-600 measured here at 16-256 envs,
-    20 physics substeps per env step, under load from other jobs), so small updates are free
+    20 physics substeps per env step at the first model's 5 ms timestep, under load from other
+    jobs; ~1,080 at today's 15 substeps), so small updates are free
     and PPO gets more of them: 2M env steps = 200 updates in 10 intervals, + 11 evals of 32
     episodes (176k env steps): ~2.2M env steps at ~600/s ≈ 1 h.
 ``smoke`` — a CI-sized end-to-end run: under 3 minutes wall on 2 CPU cores with compile, on the
