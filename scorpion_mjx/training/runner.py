@@ -59,7 +59,6 @@ class WallBudgetReached(StopTraining):
     """Raised at an eval when ``max_wall_s`` would be overrun; the run ends as if finished."""
 
 
-
 # ----------------------------------------------------------------------------------------
 # environment
 # ----------------------------------------------------------------------------------------

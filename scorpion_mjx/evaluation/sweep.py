@@ -1,0 +1,237 @@
+"""Evaluate every checkpoint of a training run and find when it first met the paper's criterion.
+
+``python -m scorpion_mjx.evaluation.sweep RUN_DIR`` exports each checkpoint of the run to a
+NumPy policy, runs the paper's random-starts protocol on it in C MuJoCo with a *selection* seed,
+and picks the first checkpoint that converges in at least ``--criterion`` of the runs (24 of 25,
+the paper's result); if none does, the one with the most converged runs (then the lowest mean
+final error). The pick is then evaluated again on *report* seeds that neither training nor the
+selection saw, so the reported count is not the maximum of many noisy draws.
+
+Why a sweep: training's own evals run the MJX env for one 50 s episode, while the paper's
+criterion is 25 runs of 100 s in C MuJoCo. The run's ``progress.csv`` gives the wall time at
+which each checkpoint was written (setup and compile included), so "time to criterion" is read
+off the same clock the run was timed with.
+
+Writes ``RUN_DIR/sweep/sweep.json`` (and the picked policy as ``RUN_DIR/sweep/best_policy.npz``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+#: Seeds of the start draws (numpy), distinct from evaluate.py's default seed 0.
+SELECT_SEED = 1
+REPORT_SEEDS = (2, 3)
+
+
+def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
+    path = run_dir / "progress.csv"
+    if not path.is_file():
+        return {}
+    rows: dict[int, dict[str, float]] = {}
+    with open(path, newline="") as fh:
+        for row in csv.DictReader(fh):
+            try:
+                step = int(float(row["env_steps"]))
+            except (KeyError, ValueError):
+                continue
+            vals = {}
+            for k, v in row.items():
+                try:
+                    vals[k] = float(v)
+                except (TypeError, ValueError):
+                    pass
+            rows[step] = vals
+    return rows
+
+
+def _summary(report: dict[str, Any]) -> dict[str, Any]:
+    keys = (
+        "runs",
+        "converged",
+        "mean_final_error_cm",
+        "median_final_error_cm",
+        "max_final_error_cm",
+        "mean_time_to_margin_s",
+        "invalid_physics_runs",
+        "seed",
+    )
+    return {k: report.get(k) for k in keys}
+
+
+def _better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
+    """Is sweep entry ``a`` better than ``b`` (more converged, then lower mean error)?"""
+    if b is None:
+        return True
+    ka = (a["select"]["converged"], -a["select"]["mean_final_error_cm"])
+    kb = (b["select"]["converged"], -b["select"]["mean_final_error_cm"])
+    return ka > kb
+
+
+def sweep_run(
+    run_dir: str | Path,
+    *,
+    criterion: int = 24,
+    runs: int = 25,
+    steps: int = 1000,
+    select_seed: int = SELECT_SEED,
+    report_seeds: tuple[int, ...] = REPORT_SEEDS,
+    model_path: str | Path | None = None,
+    workers: int | None = None,
+    stop_at_criterion: bool = False,
+    min_step: int = 1,
+    log: Any = print,
+) -> dict[str, Any]:
+    """Evaluate the run's checkpoints (oldest first); return and write the sweep's results."""
+    from scorpion_mjx.evaluation import run_evaluation
+    from scorpion_mjx.export import export_checkpoint
+    from scorpion_mjx.training.checkpoints import CheckpointError, list_checkpoints
+
+    run_dir = Path(run_dir).resolve()
+    if select_seed in report_seeds:
+        raise ValueError(f"the selection seed {select_seed} must not be a report seed")
+    ckpts = [p for p in list_checkpoints(run_dir) if int(p.name) >= min_step]
+    if not ckpts:
+        raise CheckpointError(f"{run_dir}: no checkpoints to sweep")
+    progress = _progress_rows(run_dir)
+    out_dir = run_dir / "sweep"
+    out_dir.mkdir(exist_ok=True)
+    common = dict(
+        runs=runs, steps=steps, model_path=model_path, plots=False, progress=False,
+        workers=workers,
+    )  # fmt: skip
+    entries: list[dict[str, Any]] = []
+    first_hit: dict[str, Any] | None = None
+    best: dict[str, Any] | None = None
+    for ckpt in ckpts:
+        step = int(ckpt.name)
+        policy_file = out_dir / f"policy_{step:012d}.npz"
+        try:
+            export_checkpoint(ckpt, policy_file)
+        except Exception as exc:  # a bad checkpoint is reported and skipped, not fatal
+            log(f"  {ckpt.name}: cannot export ({exc}); skipped")
+            continue
+        rep = run_evaluation(str(policy_file), seed=select_seed, **common)
+        row = progress.get(step, {})
+        entry = {
+            "step": step,
+            "checkpoint": str(ckpt),
+            "wall_s": row.get("wall_s"),
+            "train_eval_final_distance_cm": row.get("final_distance_cm"),
+            "select": _summary(rep),
+        }
+        entries.append(entry)
+        hit = rep["converged"] >= criterion
+        log(
+            f"  step {step:>12,}  wall {entry['wall_s'] or float('nan'):7.1f}s  "
+            f"{rep['converged']:>2}/{rep['runs']} converged, mean final "
+            f"{rep['mean_final_error_cm']:6.2f} cm" + ("  <- criterion" if hit else "")
+        )
+        if hit and first_hit is None:
+            first_hit = entry
+        if _better(entry, best):
+            best = entry
+        if hit and stop_at_criterion:
+            break
+    if not entries:
+        raise CheckpointError(f"{run_dir}: no checkpoint could be exported")
+    pick = first_hit or best
+    pick_file = out_dir / f"policy_{pick['step']:012d}.npz"
+    best_file = out_dir / "best_policy.npz"
+    best_file.write_bytes(pick_file.read_bytes())
+    reports = []
+    for s in report_seeds:
+        rep = run_evaluation(str(best_file), seed=s, **common)
+        reports.append(_summary(rep))
+        log(
+            f"  pick (step {pick['step']:,}) on report seed {s}: {rep['converged']}/{rep['runs']}"
+            f" converged, mean final {rep['mean_final_error_cm']:.2f} cm"
+        )
+    result = {
+        "run_dir": str(run_dir),
+        "criterion": f">= {criterion} of {runs} runs converged (5 cm margin, last 10 s)",
+        "select_seed": select_seed,
+        "report_seeds": list(report_seeds),
+        "criterion_met": first_hit is not None,
+        "pick": {**pick, "reason": "first to meet the criterion" if first_hit else "best"},
+        "time_to_criterion_s": first_hit["wall_s"] if first_hit else None,
+        "env_steps_to_criterion": first_hit["step"] if first_hit else None,
+        "report": reports,
+        "report_converged": [r["converged"] for r in reports],
+        "report_mean_final_error_cm": [r["mean_final_error_cm"] for r in reports],
+        "checkpoints": entries,
+        "policy": str(best_file),
+    }
+    tmp = out_dir / "sweep.json.tmp"
+    tmp.write_text(json.dumps(result, indent=2, default=_json_default))
+    tmp.replace(out_dir / "sweep.json")
+    return result
+
+
+def _json_default(x: Any) -> Any:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if hasattr(x, "item"):
+        return x.item()
+    return str(x)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m scorpion_mjx.evaluation.sweep",
+        description="Evaluate every checkpoint of a run (C MuJoCo, the paper's 25 random "
+        "starts) and report when it first met the criterion.",
+    )
+    ap.add_argument("run_dir", help="training run directory (with checkpoints/)")
+    ap.add_argument("--criterion", type=int, default=24, help="converged runs needed (24)")
+    ap.add_argument("--runs", type=int, default=25)
+    ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--select-seed", type=int, default=SELECT_SEED)
+    ap.add_argument(
+        "--report-seeds", default=",".join(map(str, REPORT_SEEDS)),
+        help="comma-separated seeds for the picked checkpoint's report",
+    )  # fmt: skip
+    ap.add_argument("--model", default=None, help="scene MJCF (default: the committed one)")
+    ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument(
+        "--stop-at-criterion", action="store_true", help="stop at the first that meets it"
+    )
+    ap.add_argument("--min-step", type=int, default=1, help="skip checkpoints before this step")
+    args = ap.parse_args(argv)
+    from scorpion_mjx.training.checkpoints import CheckpointError
+
+    try:
+        seeds = tuple(int(s) for s in args.report_seeds.split(",") if s.strip())
+        res = sweep_run(
+            args.run_dir,
+            criterion=args.criterion,
+            runs=args.runs,
+            steps=args.steps,
+            select_seed=args.select_seed,
+            report_seeds=seeds,
+            model_path=args.model,
+            workers=args.workers,
+            stop_at_criterion=args.stop_at_criterion,
+            min_step=args.min_step,
+        )
+    except (CheckpointError, ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    t = res["time_to_criterion_s"]
+    print(
+        f"criterion {'met' if res['criterion_met'] else 'NOT met'}"
+        + (f" at {res['env_steps_to_criterion']:,} env steps, {t:.0f} s wall" if t else "")
+        + f"; pick step {res['pick']['step']:,}: report seeds {res['report_seeds']} -> "
+        f"{res['report_converged']} converged -> {Path(res['run_dir']) / 'sweep' / 'sweep.json'}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

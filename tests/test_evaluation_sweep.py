@@ -1,0 +1,66 @@
+"""``python -m scorpion_mjx.evaluation.sweep``: every checkpoint of a run evaluated, the pick
+re-evaluated on unseen seeds, time to criterion read from progress.csv, bad input rejected."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from test_training_checkpoints import _save
+
+from scorpion_mjx.evaluation.sweep import sweep_run
+from scorpion_mjx.training.checkpoints import CheckpointError
+
+pytestmark = pytest.mark.timeout(600)
+
+SMALL = dict(runs=2, steps=30, workers=1, log=lambda *_: None)
+
+
+@pytest.fixture()
+def run_dir(tmp_path):
+    d = tmp_path / "run"
+    d.mkdir()
+    _save(d, 1000, seed=1)
+    _save(d, 2000, seed=2)
+    (d / "progress.csv").write_text(
+        "env_steps,wall_s,final_distance_cm\n0,5.0,100\n1000,12.5,80\n2000,20.0,60\n"
+    )
+    return d
+
+
+def test_sweep_picks_first_checkpoint_meeting_the_criterion(run_dir):
+    res = sweep_run(run_dir, criterion=0, **SMALL)  # every checkpoint "meets" 0 of 2
+    assert [e["step"] for e in res["checkpoints"]] == [1000, 2000]
+    assert res["criterion_met"] and res["pick"]["step"] == 1000
+    assert res["time_to_criterion_s"] == 12.5 and res["env_steps_to_criterion"] == 1000
+    assert len(res["report"]) == 2 and all(r["runs"] == 2 for r in res["report"])
+    assert {r["seed"] for r in res["report"]} == {2, 3}
+    on_disk = json.loads((run_dir / "sweep" / "sweep.json").read_text())
+    assert on_disk["pick"]["step"] == 1000
+    assert (run_dir / "sweep" / "best_policy.npz").is_file()
+
+
+def test_sweep_without_a_hit_picks_the_best(run_dir):
+    res = sweep_run(run_dir, criterion=3, **SMALL)  # 3 of 2 runs: impossible
+    assert not res["criterion_met"] and res["time_to_criterion_s"] is None
+    sel = {e["step"]: e["select"] for e in res["checkpoints"]}
+    best = max(sel, key=lambda s: (sel[s]["converged"], -sel[s]["mean_final_error_cm"]))
+    assert res["pick"]["step"] == best and res["pick"]["reason"] == "best"
+
+
+def test_sweep_rejects_bad_input(run_dir, tmp_path):
+    with pytest.raises(ValueError, match="selection seed"):
+        sweep_run(run_dir, select_seed=2, report_seeds=(2,), **SMALL)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(CheckpointError, match="no checkpoints"):
+        sweep_run(empty, **SMALL)
+    cli = subprocess.run(
+        [sys.executable, "-m", "scorpion_mjx.evaluation.sweep", str(empty)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert cli.returncode == 2 and "no checkpoints" in cli.stderr
