@@ -24,15 +24,20 @@ step count of the current ``ppo.train`` call, which restarts from 0 on resume.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import re
 import shutil
+import types
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 META_FILE = "scorpion_meta.json"
 NETWORK_CONFIG_FILE = "ppo_network_config.json"
@@ -74,6 +79,57 @@ def list_checkpoints(root: str | os.PathLike) -> list[Path]:
     return sorted(p for p in ck.iterdir() if p.is_dir() and _STEP_RE.match(p.name))
 
 
+def _host_copy(tree: Any) -> Any:
+    """``tree`` with every array as a NumPy array, Brax's ``UInt64`` counters included (their
+    constructor turns values back into device arrays, so they are rebuilt field by field)."""
+    import copy
+
+    import jax
+    from brax.training.types import UInt64
+
+    def host(x: Any) -> Any:
+        if isinstance(x, UInt64):
+            y = copy.copy(x)
+            object.__setattr__(y, "hi", np.asarray(x.hi))
+            object.__setattr__(y, "lo", np.asarray(x.lo))
+            return y
+        return np.asarray(x)
+
+    return jax.tree_util.tree_map(host, tree, is_leaf=lambda x: isinstance(x, UInt64))
+
+
+@contextlib.contextmanager
+def _orbax_for_this_process_only() -> Iterator[None]:
+    """Make Brax's ``checkpoint.save`` write from this process alone in a multi-process run.
+
+    Brax PPO saves on process 0 only, but Orbax's default checkpointer waits at a barrier for
+    every process of the cluster, so a multi-host run would hang at its first checkpoint.
+    Inside this context Brax's module sees a ``PyTreeCheckpointer`` whose only active process
+    is this one. Single-process runs are left untouched.
+    """
+    import jax
+
+    if jax.process_count() == 1:
+        yield
+        return
+    import orbax.checkpoint as ocp
+    from brax.training import checkpoint as brax_checkpoint
+
+    me = jax.process_index()
+
+    def checkpointer() -> Any:
+        opts = ocp.options.MultiprocessingOptions(primary_host=me, active_processes={me})
+        return ocp.Checkpointer(ocp.PyTreeCheckpointHandler(), multiprocessing_options=opts)
+
+    original = brax_checkpoint.ocp
+    brax_checkpoint.ocp = types.SimpleNamespace(**vars(original))
+    brax_checkpoint.ocp.PyTreeCheckpointer = checkpointer
+    try:
+        yield
+    finally:
+        brax_checkpoint.ocp = original
+
+
 def save_checkpoint(
     root: str | os.PathLike,
     step: int,
@@ -91,7 +147,14 @@ def save_checkpoint(
     final = root / f"{step:012d}"
     staging = root / f".staging-{step:012d}-{os.getpid()}"
     # brax.training.checkpoint.save writes <staging>/<step:012d>/ (orbax + network config).
-    brax_checkpoint.save(staging, step, params, network_config, NETWORK_CONFIG_FILE)
+    import jax
+
+    if jax.process_count() > 1:
+        # Orbax refuses host-local device arrays in a multi-host run; the values are small
+        # and replicated, so save host copies.
+        params = _host_copy(params)
+    with _orbax_for_this_process_only():
+        brax_checkpoint.save(staging, step, params, network_config, NETWORK_CONFIG_FILE)
     inner = staging / f"{step:012d}"
     meta = {**meta, "step": int(step), "files": _file_digests(inner)}
     with open(inner / META_FILE, "w") as fh:

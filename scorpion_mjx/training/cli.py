@@ -157,6 +157,20 @@ def build_parser() -> argparse.ArgumentParser:
     mode.add_argument(
         "--print-config", action="store_true", help="print the config in effect as JSON and exit"
     )
+    multi = parser.add_argument_group(
+        "multi-host (jax.distributed; run the same command on every host, each with its own "
+        "--process-id; Brax PPO spans all their devices, process 0 logs and checkpoints)"
+    )
+    multi.add_argument(
+        "--coordinator-address", metavar="HOST:PORT", default=None,
+        help="address of process 0, reachable from every host",
+    )  # fmt: skip
+    multi.add_argument("--num-processes", type=int, default=None, help="processes in all")
+    multi.add_argument("--process-id", type=int, default=None, help="this process, 0..N-1")
+    multi.add_argument(
+        "--distributed", action="store_true",
+        help="let JAX detect the cluster (SLURM, Open MPI, Cloud TPU) instead",
+    )  # fmt: skip
 
     grp = parser.add_argument_group("training options (preset values in brackets)")
     hints = typing.get_type_hints(TrainConfig)
@@ -256,6 +270,23 @@ def main(argv: list[str] | None = None) -> int:
             f"{policy.metadata.get('training_env_steps', '?')} training env steps"
         )
         return 0
+    from scorpion_mjx.training.distributed import ClusterSpec, initialize
+
+    cluster = ClusterSpec(
+        coordinator_address=args.coordinator_address,
+        num_processes=args.num_processes,
+        process_id=args.process_id,
+        auto=args.distributed,
+    )
+    try:
+        cluster.validate()
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if cluster.enabled:
+        # Before anything else touches JAX (choosing the default preset asks for its backend).
+        info = initialize(cluster)
+        print(f"jax.distributed: {info}", file=sys.stderr)
     try:
         cfg = config_from_args(args)
         cfg.validate()

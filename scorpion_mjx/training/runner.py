@@ -297,7 +297,14 @@ def run_training(
     n_dev = jax.local_device_count()
     if cfg.max_devices:
         n_dev = min(n_dev, cfg.max_devices)
-    cfg.validate(device_count=n_dev)
+    n_proc, proc_id = jax.process_count(), jax.process_index()
+    # Brax splits num_envs and batch_size over every device of every process.
+    cfg.validate(device_count=n_dev * n_proc)
+    if proc_id != 0:
+        # Brax evaluates, logs and checkpoints on process 0 only; the others train in step
+        # with it, read a resumed run's checkpoint, and write nothing into the run directory.
+        stream = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the run
+        cfg = cfg.replace(evaluate=False)
     task = make_task(cfg)
 
     # --- run directory, resume point -----------------------------------------------------
@@ -324,6 +331,10 @@ def run_training(
             layout["updates_per_eval"] = per_eval // per_update
     # absolute: Orbax refuses relative checkpoint paths
     run_dir = (Path(run_dir) if run_dir is not None else new_run_dir(cfg)).resolve()
+    if proc_id != 0:
+        import tempfile
+
+        run_dir = Path(tempfile.mkdtemp(prefix=f"scorpion-mjx-process{proc_id}-"))
     if resume is None and (run_dir / CHECKPOINTS_SUBDIR).is_dir():
         raise FileExistsError(
             f"{run_dir} already holds a run's checkpoints: continue it with --resume {run_dir} "
@@ -341,7 +352,7 @@ def run_training(
         "train": cfg.to_dict(),
         "task": task.to_dict(),
         "layout": layout,
-        "devices": {**device_info(), "used": n_dev},
+        "devices": {**device_info(), "used": n_dev, "processes": n_proc},
         "versions": library_versions(),
         "argv": sys.argv,
         "created": datetime.now().isoformat(timespec="seconds"),
