@@ -257,3 +257,20 @@ def test_scorpion_smoke_preset_reduces_distance(tmp_path):
     print(f"\nsmoke preset wall time {wall:.1f}s\n" + res.stdout)
     assert rows[-1]["mean_distance_cm"] < rows[0]["mean_distance_cm"], rows
     assert rows[-1]["final_distance_cm"] < rows[0]["final_distance_cm"], rows
+
+
+def test_wall_budget_ends_the_run_like_a_finished_one(tmp_path):
+    """``--max-wall-s`` stops at the first eval after which another interval would not fit,
+    keeps that checkpoint, and still exports the policy (a planned end, not a crash)."""
+    run_dir = tmp_path / "run"
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "train.py"), *POINTMASS, "--max-wall-s", "1",
+         "--run-dir", str(run_dir)],
+        env=_env(tmp_path / "jax_cache"), capture_output=True, text=True, timeout=400,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert f"ending at {PER_EVAL:,} env steps: wall budget" in res.stdout
+    assert "[eval 3/6]" not in res.stdout
+    ckpts = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
+    assert ckpts == [f"{PER_EVAL:012d}"]
+    assert Policy.load(run_dir / "policy.npz").metadata["training_env_steps"] == PER_EVAL

@@ -100,18 +100,14 @@ def _host_copy(tree: Any) -> Any:
 
 @contextlib.contextmanager
 def _orbax_for_this_process_only() -> Iterator[None]:
-    """Make Brax's ``checkpoint.save`` write from this process alone in a multi-process run.
+    """Make Brax's ``checkpoint.save`` write from this process alone (multi-process runs).
 
     Brax PPO saves on process 0 only, but Orbax's default checkpointer waits at a barrier for
     every process of the cluster, so a multi-host run would hang at its first checkpoint.
     Inside this context Brax's module sees a ``PyTreeCheckpointer`` whose only active process
-    is this one. Single-process runs are left untouched.
+    is this one.
     """
     import jax
-
-    if jax.process_count() == 1:
-        yield
-        return
     import orbax.checkpoint as ocp
     from brax.training import checkpoint as brax_checkpoint
 
@@ -149,12 +145,15 @@ def save_checkpoint(
     # brax.training.checkpoint.save writes <staging>/<step:012d>/ (orbax + network config).
     import jax
 
-    if jax.process_count() > 1:
-        # Orbax refuses host-local device arrays in a multi-host run; the values are small
-        # and replicated, so save host copies.
-        params = _host_copy(params)
-    with _orbax_for_this_process_only():
+    if jax.process_count() == 1:
         brax_checkpoint.save(staging, step, params, network_config, NETWORK_CONFIG_FILE)
+    else:
+        # Orbax refuses host-local device arrays in a multi-host run; the values are small
+        # and replicated, so save host copies, from this process alone.
+        with _orbax_for_this_process_only():
+            brax_checkpoint.save(
+                staging, step, _host_copy(params), network_config, NETWORK_CONFIG_FILE
+            )
     inner = staging / f"{step:012d}"
     meta = {**meta, "step": int(step), "files": _file_digests(inner)}
     with open(inner / META_FILE, "w") as fh:

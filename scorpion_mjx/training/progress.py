@@ -268,13 +268,18 @@ class ProgressLogger:
             parts.append(f"ETA {_fmt_duration(self.eta_s(step))}")
         self.print(" | ".join(parts))
 
-    def eta_s(self, global_step: int) -> float:
+    def estimate_s(self, env_steps: float, evals: float) -> float:
+        """Seconds to train ``env_steps`` more and run ``evals`` more evals, at the training
+        rate so far (compile excluded) and the mean eval time so far; NaN before training."""
         if self.trained_steps <= 0 or self.train_s <= 0:
             return float("nan")
-        remaining = max(self.total_steps - global_step, 0)
         per_eval = self.eval_s / max(self.calls, 1)
+        return env_steps / (self.trained_steps / self.train_s) + evals * per_eval
+
+    def eta_s(self, global_step: int) -> float:
+        remaining = max(self.total_steps - global_step, 0)
         remaining_evals = remaining / max(self.trained_steps / max(self.calls - 1, 1), 1)
-        return remaining / (self.trained_steps / self.train_s) + remaining_evals * per_eval
+        return self.estimate_s(remaining, remaining_evals)
 
     def _record(self, row: dict[str, Any], metrics: dict[str, Any], global_step: int) -> None:
         self.rows.append(row)

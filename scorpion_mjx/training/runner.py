@@ -424,10 +424,7 @@ def run_training(
         if on_eval is not None:
             on_eval(offset + int(step), row, metrics)
         if cfg.max_wall_s is not None and int(step) > 0:
-            # The next interval: its env steps at the training rate so far (compile excluded)
-            # plus one eval at the mean eval time so far.
-            rate_s = logger.train_s / max(logger.trained_steps, 1)
-            next_s = per_eval * rate_s + logger.eval_s / max(logger.calls, 1)
+            next_s = logger.estimate_s(per_eval, 1)  # one more interval and its eval
             used = time.monotonic() - t_start
             if used + next_s > cfg.max_wall_s:
                 raise WallBudgetReached(
