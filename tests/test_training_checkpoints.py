@@ -61,6 +61,14 @@ def test_save_layout_and_load(run_dir):
     assert ck.network_config["network_factory_kwargs"]["activation"] == "tanh"
 
 
+def test_load_from_relative_path(run_dir, monkeypatch):
+    # Orbax wants absolute paths; `train.py --export runs/x` passes a relative one.
+    _save(run_dir, 1000, seed=1)
+    monkeypatch.chdir(run_dir.parent)
+    ck = resolve_checkpoint(run_dir.name)
+    assert ck.step == 1000 and ck.params is not None
+
+
 def test_export_roundtrip_matches_brax(run_dir, tmp_path):
     _save(run_dir, 1000, seed=1)
     _, infer = _save(run_dir, 2000, seed=2)

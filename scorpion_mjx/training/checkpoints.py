@@ -207,7 +207,9 @@ def load_checkpoint(path: str | os.PathLike) -> Checkpoint:
     meta = verify_checkpoint(path)
     try:
         network_config = json.loads((path / NETWORK_CONFIG_FILE).read_text())
-        params = brax_checkpoint.load(path)
+        # Orbax refuses relative paths ("Checkpoint path should be absolute"), and
+        # `train.py --export runs/x` is how people type it.
+        params = brax_checkpoint.load(path.absolute())
     except Exception as exc:  # orbax raises many types on damaged data
         raise CheckpointError(f"{path}: cannot load: {type(exc).__name__}: {exc}") from exc
     return Checkpoint(
