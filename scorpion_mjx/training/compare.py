@@ -23,21 +23,19 @@ from scorpion_mjx.training.progress import CSV_NAME, read_csv
 
 @dataclass
 class RunCurve:
-    """One run's eval curve: rows of progress.csv that have an env-step count."""
+    """One run's eval curve: the rows of progress.csv with an env-step count, one per step,
+    in step order (``load_curve`` guarantees both)."""
 
     label: str
     path: Path
     rows: list[dict[str, float | None]]
 
     def at(self, steps: int) -> dict[str, float | None] | None:
-        for r in self.rows:
-            if r.get("env_steps") is not None and int(r["env_steps"]) == steps:
-                return r
-        return None
+        return next((r for r in self.rows if int(r["env_steps"]) == steps), None)
 
     @property
     def steps(self) -> list[int]:
-        return [int(r["env_steps"]) for r in self.rows if r.get("env_steps") is not None]
+        return [int(r["env_steps"]) for r in self.rows]
 
 
 def load_curve(path: str | os.PathLike, label: str | None = None) -> RunCurve:
@@ -48,12 +46,13 @@ def load_curve(path: str | os.PathLike, label: str | None = None) -> RunCurve:
         raise FileNotFoundError(f"no {CSV_NAME} at {csv_path}")
     try:
         rows = read_csv(csv_path)
-    except (ValueError, KeyError) as exc:
+    except ValueError as exc:  # a non-numeric cell, or bytes that are not text
         raise ValueError(f"{csv_path}: not a training progress CSV ({exc})") from exc
     rows = [r for r in rows if r.get("env_steps") is not None]
     if not rows:
         raise ValueError(f"{csv_path}: no eval rows")
-    # A resumed run writes its restart eval once; keep the last row of any repeated step.
+    # The training logger writes each step once (a resumed run's restart eval is not
+    # repeated); CSVs concatenated by hand can repeat one: keep its last row.
     by_step: dict[int, dict[str, float | None]] = {}
     for r in rows:
         by_step[int(r["env_steps"])] = r
