@@ -24,7 +24,7 @@ POLICY_ACTUATORS: tuple[str, ...] = ("motor_left", "motor_right", "tail")
 #: Servo actuators held at a fixed angle by the task (the claws are not part of the paper's action).
 HELD_ACTUATORS: tuple[str, ...] = ("claw_left", "claw_right")
 
-OBSERVATION_KINDS: tuple[str, ...] = ("paper", "sincos_yaw", "body_frame")
+OBSERVATION_KINDS: tuple[str, ...] = ("paper", "sincos_yaw", "body_frame", "heading_frame")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,7 +49,10 @@ class TaskConfig:
     episode_steps: int = 500
     #: Which observation: "paper" = (x/100, y/100, roll, pitch, yaw) relative to the target;
     #: "sincos_yaw" = (x/100, y/100, roll, pitch, sin yaw, cos yaw); "body_frame" = target
-    #: position in the heading frame /100, roll, pitch, sin yaw, cos yaw.
+    #: position in the heading frame /100, roll, pitch, sin yaw, cos yaw; "heading_frame" = the
+    #: same without sin/cos yaw (target in the heading frame /100, roll, pitch): invariant to a
+    #: rotation of the whole scene about z, as the task itself is, so the policy cannot tie its
+    #: gait to the absolute heading.
     observation: str = "paper"
     #: The body counts as flipped when the z component of its up axis falls below this.
     flipped_up_z: float = 0.0
@@ -68,7 +71,7 @@ class TaskConfig:
 
     @property
     def observation_size(self) -> int:
-        return {"paper": 5, "sincos_yaw": 6, "body_frame": 6}[self.observation]
+        return {"paper": 5, "sincos_yaw": 6, "body_frame": 6, "heading_frame": 4}[self.observation]
 
     @property
     def action_size(self) -> int:
@@ -128,10 +131,12 @@ def observation(base_pos_m: Any, base_quat: Any, target_cm: Any, cfg: TaskConfig
         parts = [rel[..., 0], rel[..., 1], roll, pitch, yaw]
     elif cfg.observation == "sincos_yaw":
         parts = [rel[..., 0], rel[..., 1], roll, pitch, xp.sin(yaw), xp.cos(yaw)]
-    else:  # body_frame: the target as seen from the heading frame (target minus base)
+    else:  # body_frame / heading_frame: the target as seen from the heading frame
         c, s = xp.cos(yaw), xp.sin(yaw)
-        tx, ty = -rel[..., 0], -rel[..., 1]
-        parts = [c * tx + s * ty, -s * tx + c * ty, roll, pitch, xp.sin(yaw), xp.cos(yaw)]
+        tx, ty = -rel[..., 0], -rel[..., 1]  # target minus base, world axes
+        parts = [c * tx + s * ty, -s * tx + c * ty, roll, pitch]
+        if cfg.observation == "body_frame":
+            parts += [xp.sin(yaw), xp.cos(yaw)]
     return xp.stack(parts, axis=-1)
 
 

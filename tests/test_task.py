@@ -55,13 +55,37 @@ def test_numpy_and_jax_agree(kind):
     )
 
 
-def test_body_frame_observation_points_at_the_target():
-    cfg = task.TaskConfig(observation="body_frame")
+@pytest.mark.parametrize("kind", ["body_frame", "heading_frame"])
+def test_body_frame_observation_points_at_the_target(kind):
+    cfg = task.TaskConfig(observation=kind)
     # facing +y at the origin; the target at (0, 50) cm is straight ahead
     obs = task.observation(
         np.zeros(3), task.yaw_to_quat(np.array(math.pi / 2), np), np.array([0.0, 50.0]), cfg, np
     )
     np.testing.assert_allclose(obs[:2], [0.5, 0.0], atol=1e-12)
+    # a target on the left (-x seen facing +y) has a positive left coordinate
+    obs = task.observation(
+        np.zeros(3), task.yaw_to_quat(np.array(math.pi / 2), np), np.array([-30.0, 0.0]), cfg, np
+    )
+    np.testing.assert_allclose(obs[:2], [0.0, 0.3], atol=1e-12)
+
+
+def test_heading_frame_observation_is_invariant_to_rotating_the_scene():
+    """Rotating base, heading and waypoint together about z leaves the observation unchanged."""
+    cfg = task.TaskConfig(observation="heading_frame")
+    rng = np.random.default_rng(3)
+    pos = np.concatenate([rng.uniform(-1, 1, (32, 2)), np.full((32, 1), 0.1)], axis=1)
+    yaw = rng.uniform(-math.pi, math.pi, 32)
+    target = rng.uniform(-80, 80, (32, 2))
+    obs = task.observation(pos, task.yaw_to_quat(yaw, np), target, cfg, np)
+    for turn in (0.4, 2.5, -1.9):
+        c, s = math.cos(turn), math.sin(turn)
+        rot = np.array([[c, -s], [s, c]])
+        pos_r = np.concatenate([pos[:, :2] @ rot.T, pos[:, 2:]], axis=1)
+        yaw_r = np.angle(np.exp(1j * (yaw + turn)))
+        obs_r = task.observation(pos_r, task.yaw_to_quat(yaw_r, np), target @ rot.T, cfg, np)
+        np.testing.assert_allclose(obs_r, obs, atol=1e-9)
+    assert obs.shape == (32, 4)
 
 
 def test_start_distribution_covers_the_arena():
