@@ -261,10 +261,12 @@ def test_scorpion_smoke_preset_reduces_distance(tmp_path):
 
 def test_wall_budget_ends_the_run_like_a_finished_one(tmp_path):
     """``--max-wall-s`` stops at the first eval after which another interval would not fit,
-    keeps that checkpoint, and still exports the policy (a planned end, not a crash)."""
+    keeps that checkpoint, and still exports the policy (a planned end, not a crash). It also
+    runs Brax PPO's ``bootstrap_on_timeout``, which needs the wrapper's ``time_out`` flag."""
     run_dir = tmp_path / "run"
     res = subprocess.run(
         [sys.executable, str(ROOT / "train.py"), *POINTMASS, "--max-wall-s", "1",
+         "--bootstrap-on-timeout",
          "--run-dir", str(run_dir)],
         env=_env(tmp_path / "jax_cache"), capture_output=True, text=True, timeout=400,
     )  # fmt: skip

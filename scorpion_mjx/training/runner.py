@@ -126,11 +126,16 @@ def _training_wrap_fn():
         """Brax's AutoResetWrapper restarts a finished env from the start it was first given,
         so training would only ever see ``num_envs`` starts. This one restarts it from a new
         draw of the task's start distribution (the env's own ``reset``), keeping the paper's
-        "uniform random position and yaw" for every episode."""
+        "uniform random position and yaw" for every episode.
+
+        It also sets ``info["time_out"]`` (1 on a step that ends an episode by its time limit,
+        else 0: EpisodeWrapper's ``truncation``), the key Brax PPO's ``bootstrap_on_timeout``
+        reads."""
 
         def reset(self, rng):
             state = self.env.reset(rng)
             state.info["reset_rng"] = jax.vmap(lambda k: jax.random.fold_in(k, 0x5EED))(rng)
+            state.info["time_out"] = jnp.zeros_like(state.done)
             return state
 
         def step(self, state, action):
@@ -157,6 +162,7 @@ def _training_wrap_fn():
 
             pipeline_state = jax.tree.map(where_done, fresh.pipeline_state, state.pipeline_state)
             info = dict(state.info)
+            info["time_out"] = jnp.asarray(info["truncation"], state.done.dtype)
             if "target_cm" in info:
                 info["target_cm"] = where_done(fresh.info["target_cm"], info["target_cm"])
             obs = where_done(fresh.obs, state.obs)
