@@ -41,6 +41,12 @@ def test_preset_backends_and_sizes():
     )
     for n in (2, 4, 8):  # multi-GPU hosts: the paper layout divides by the device count
         PRESETS["paper"].validate(device_count=n)
+        PRESETS["fast"].validate(device_count=n)
+    # the paper preset observes what the paper's policy did; the others the heading frame
+    assert PRESETS["paper"].task == {}
+    assert PRESETS["fast"].task == PRESETS["cpu"].task == {"observation": "heading_frame"}
+    fast, paper = PRESETS["fast"], PRESETS["paper"]
+    assert steps_layout(fast)["env_steps_per_update"] == steps_layout(paper)["env_steps_per_update"]
 
 
 def test_get_preset_returns_a_copy():
@@ -75,7 +81,7 @@ def test_cli_help_lists_every_option():
     for f in dataclasses.fields(TrainConfig):
         if f.name != "preset":
             assert "--" + f.name.replace("_", "-") in text, f.name
-    assert "paper: 8192; cpu: 64; smoke: 32" in text
+    assert "paper: 8192; fast: 8192; cpu: 64; smoke: 32" in " ".join(text.split())
 
 
 def test_cli_overrides_apply():

@@ -5,6 +5,7 @@ Examples::
     python train.py --preset smoke                       # CI-sized run, C MuJoCo backend
     python train.py --preset cpu --seed 3                # ~1 h on 2 CPU cores
     python train.py --preset paper                       # full run on a GPU (MJX backend)
+    python train.py --preset fast                        # paper + heading-frame observation
     python train.py --preset smoke --num-timesteps 200000 --num-envs 32 --run-dir runs/try1
     python train.py --resume runs/smoke-20250101-120000  # continue from its latest checkpoint
     python train.py --export runs/smoke-20250101-120000 --out policy.npz

@@ -23,16 +23,27 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     = ~305 updates in 20 eval intervals; at the ~30k env steps/s measured for Brax PPO on the
     stand-in model on one H100 that is ~30 min of training (the paper trained ~6 h on a GTX
     1080 Ti). Measured on one H100 with the real model (JAX 0.11.2): setup + compile + first
-    eval 185 s (164 s of it compiling); the throughput of a full interval was not measured
-    (the device budget ran out first).
+    eval 185 s (164 s of it compiling). Measured on one H200 (JAX 0.11.2, fourth session), with
+    batch 256 x 32 minibatches (the same 8,192 sequences per update) and the heading-frame
+    observation, i.e. the ``fast`` preset: 45.5k env steps/s over the training epochs.
+``fast`` — ``paper`` with the ``heading_frame`` observation (the waypoint in the robot's heading
+    frame, roll, pitch; no absolute yaw) and batch 256 x 32 minibatches; network, learning
+    rate, discount and entropy are the paper's. The task is invariant to rotating the scene
+    about the vertical; this observation is too, so the policy need not learn the rotation
+    from (x, y, yaw) itself. Measured on one H200: 8.5M env steps in 316 s wall (99 s of it
+    compiling), 22 / 25 converged on the sweep's selection seed and 21 and 19 / 25 on two
+    unseen seeds (mean final error 3.4-4.5 cm); one seed, one eval interval.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
-    30-100x faster than MJX on a CPU. 64 envs, unroll 20, batch 64 x 8 minibatches = 512
+    30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
+    in one hour it reached 17 / 25 where the paper's observation reached 2 / 25 (README,
+    "Comparing runs"). 64 envs, unroll 20, batch 64 x 8 minibatches = 512
     sequences (8 unrolls per env per update): 10,240 env steps per update, 4 epochs. On the CPU
     the rollout batch size barely changes env steps/s (~350-600 measured here at 16-256 envs,
     20 physics substeps per env step at the first model's 5 ms timestep, under load from other
-    jobs; ~1,080 at today's 15 substeps), so small updates are free
-    and PPO gets more of them: 2M env steps = 200 updates in 10 intervals, + 11 evals of 32
-    episodes (176k env steps): ~2.2M env steps at ~600/s ≈ 1 h.
+    jobs; ~1,000 at today's 15 substeps), so small updates are free
+    and PPO gets more of them: 3.07M env steps = 300 updates in 12 intervals, + 13 evals of 32
+    episodes (208k env steps). Measured here: 3,072,000 env steps in 59 min wall (compile 22 s,
+    930 env steps/s while a test run shared the VM).
 ``smoke`` — a CI-sized end-to-end run: under 3 minutes wall on 2 CPU cores with compile, on the
     ``mujoco`` backend. 32 envs, batch 32 x 8 = 256 sequences of 20 steps (5,120 env steps per
     update), 40,960 env steps = 8 updates, 3 evals of 8 episodes (12k env steps). Measured on the
@@ -191,17 +202,25 @@ _PAPER = TrainConfig(preset="paper")
 PRESETS: dict[str, TrainConfig] = {
     # Full run on one GPU (see the module docstring for the numbers behind the layout).
     "paper": _PAPER,
+    # The paper's run with the rotation-invariant observation (module docstring).
+    "fast": _PAPER.replace(
+        preset="fast",
+        task={"observation": "heading_frame"},
+        batch_size=256,
+        num_minibatches=32,
+    ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(
         preset="cpu",
         backend="mujoco",
-        num_timesteps=2_000_000,
+        task={"observation": "heading_frame"},
+        num_timesteps=3_072_000,
         num_envs=64,
         unroll_length=20,
         batch_size=64,
         num_minibatches=8,
         num_updates_per_batch=4,
-        num_evals=11,
+        num_evals=13,
         num_eval_envs=32,
     ),
     # < 3 minutes on 2 CPU cores including compile, C MuJoCo backend.
