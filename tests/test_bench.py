@@ -305,3 +305,27 @@ def test_committed_results_are_valid():
     assert records
     for rec in records:
         assert report.validate_record(rec) == [], rec.get("source")
+
+
+def test_cli_env_config_variant_is_recorded_and_labelled(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    argv = ["--quick", "--engines", "mujoco", "--in-process", "--platform", "cpu", "--threads", "1"]
+    rc = cli.main([*argv, "--env-config", "ls_iterations=2", "--out", str(out)])
+    assert rc == 0
+    (rec,) = json.loads(out.read_text())
+    assert_sane(rec, "mujoco", 2)
+    assert rec["env_config"] == {"ls_iterations": 2}
+    assert rec["label"] == "C MuJoCo rollout, 1 thread [ls_iterations=2]"
+    # the override reaches the simulated model
+    phys = E.make_bench_env("mujoco", None, nthread=1, ls_iterations=2).physics
+    assert phys.mj_model.opt.ls_iterations == 2
+
+
+@pytest.mark.parametrize(
+    "bad", ["ls_iterations", "timestep=0.01", "ls_iterations=x", "ls_iterations=0"]
+)
+def test_cli_env_config_rejects_bad_overrides(bad, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--quick", "--engines", "mujoco", "--env-config", bad])
+    assert exc.value.code == 2
+    assert "--env-config" in capsys.readouterr().err

@@ -154,6 +154,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ap.add_argument("--model", default=None, help="MJCF scene (default models/mjcf/scene.xml)")
     ap.add_argument(
+        "--env-config",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scorpion_mjx.envs.EnvConfig simulation setting in every case, e.g. "
+        "ls_iterations=4 or solver_iterations=2 (repeatable; stored in each record and in its "
+        "label, so variants run one after another compare in one report)",
+    )
+    ap.add_argument(
         "--platform",
         choices=("auto", "cpu", "gpu"),
         default="auto",
@@ -448,10 +457,38 @@ def fmt_rate(x: Any) -> str:
     return "-" if not x else f"{x:,.0f}"
 
 
+#: EnvConfig fields a benchmark may override (simulation settings, not the task or waypoint).
+ENV_CONFIG_KEYS = ("solver_iterations", "ls_iterations")
+
+
+def parse_env_config(items: list[str]) -> dict[str, int]:
+    """``["ls_iterations=4"]`` -> ``{"ls_iterations": 4}``; a clear ValueError otherwise."""
+    out: dict[str, int] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or key not in ENV_CONFIG_KEYS:
+            raise ValueError(
+                f"--env-config {item!r}: expected KEY=VALUE with KEY one of {ENV_CONFIG_KEYS}"
+            )
+        try:
+            out[key] = int(value)
+        except ValueError:
+            raise ValueError(f"--env-config {item!r}: {key} must be an integer") from None
+        if out[key] < 1:
+            raise ValueError(f"--env-config {item!r}: {key} must be >= 1")
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     if args.worker is not None:
         return worker_main(args.worker)
+    try:
+        args.env_config = parse_env_config(args.env_config)
+    except ValueError as exc:
+        parser.error(str(exc))
     from scorpion_mjx.bench import report
 
     install_signal_handlers()
@@ -526,6 +563,7 @@ def _sweep(
                     "min_time_s": min_time,
                     "threads": threads,
                     "model_path": args.model,
+                    "env_config": args.env_config,
                     "ppo_backend": args.ppo_backend,
                     "ppo_updates": args.ppo_updates,
                 }

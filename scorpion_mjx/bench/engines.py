@@ -308,6 +308,13 @@ def _warp_sizes(m: Any, num_envs: int) -> dict[str, int]:
     return {"naconmax": int(ncon * num_envs), "njmax": int(njmax)}
 
 
+def _note_env_config(rec: dict[str, Any], env_config: dict[str, Any] | None) -> None:
+    """Record simulation overrides and name them in the label, so variants stay apart."""
+    rec["env_config"] = dict(env_config or {})
+    if env_config:
+        rec["label"] += " [" + ", ".join(f"{k}={v}" for k, v in sorted(env_config.items())) + "]"
+
+
 def run_jax_rollout(
     engine: str,
     num_envs: int,
@@ -316,6 +323,7 @@ def run_jax_rollout(
     min_time_s: float = 2.0,
     threads: int | None = None,
     model_path: str | None = None,
+    env_config: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     import jax
     import jax.numpy as jnp
@@ -338,9 +346,11 @@ def run_jax_rollout(
     else:
         rec["device"], rec["platform"] = jax_device()
     rec["mjx_impl"] = impl if backend == "mjx" else None
+    _note_env_config(rec, env_config)
 
     t0 = time.perf_counter()
     cfg: dict[str, Any] = {"mjx_impl": impl} if backend == "mjx" else {"nthread": threads}
+    cfg.update(env_config or {})
     env = make_bench_env(backend, model_path, **cfg)
     if impl == "warp":
         # The env makes its template data without capacities; MuJoCo Warp needs them.
@@ -429,12 +439,14 @@ def run_mujoco(
     min_time_s: float = 2.0,
     threads: int | None = None,
     model_path: str | None = None,
+    env_config: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     threads = int(threads or cpu_count())
     label = f"C MuJoCo rollout, {threads} thread" + ("s" if threads > 1 else "")
     rec = base_record("mujoco", label, num_envs, threads=threads)
+    _note_env_config(rec, env_config)
     t0 = time.perf_counter()
-    env = make_bench_env("mujoco", model_path, nthread=threads)
+    env = make_bench_env("mujoco", model_path, nthread=threads, **(env_config or {}))
     phys = env.physics
     rec["substeps"] = env.substeps
     rec["control_steps"] = control_steps
@@ -511,6 +523,7 @@ def run_ppo(
     updates: int = 4,
     seed: int = 0,
     model_path: str | None = None,
+    env_config: dict[str, Any] | None = None,
     **_: Any,
 ) -> dict[str, Any]:
     import io
@@ -526,7 +539,10 @@ def run_ppo(
     cfg = ppo_config(num_envs, backend, updates=updates, seed=seed)
     if model_path is not None:
         cfg = cfg.replace(model_path=str(model_path))
+    if env_config:
+        cfg = cfg.replace(env_config={**cfg.env_config, **env_config})
     rec = base_record("ppo", f"Brax PPO training ({backend} backend)", num_envs)
+    _note_env_config(rec, env_config)
     if backend == "mjx":
         rec["device"], rec["platform"] = jax_device()
     else:
@@ -607,6 +623,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         seed=int(case.get("seed", 0)),
         min_time_s=float(case.get("min_time_s", 2.0)),
         model_path=case.get("model_path"),
+        env_config=dict(case.get("env_config") or {}),
     )
     try:
         why = unavailable(engine)
@@ -620,6 +637,11 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         if engine == "pybullet":
             from scorpion_mjx.bench.pybullet_engine import run_pybullet
 
+            if common.pop("env_config"):
+                return base_record(
+                    engine, engine, n, status="skipped",
+                    message="--env-config sets MuJoCo solver options; PyBullet has its own",
+                )  # fmt: skip
             return run_pybullet(n, cs, **common)
         if engine == "ppo":
             return run_ppo(
@@ -628,6 +650,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
                 updates=int(case.get("ppo_updates", 4)),
                 seed=common["seed"],
                 model_path=common["model_path"],
+                env_config=common["env_config"],
             )
         raise ValueError(f"unknown engine {engine!r}; expected one of {ENGINES}")
     except BaseException as exc:  # noqa: BLE001 - every failure becomes a record

@@ -288,6 +288,9 @@ python -m scorpion_mjx.bench --engines mjx,ppo,mjx-raw,mujoco,warp \\
     --num-envs 1024,4096,16384,65536,131072 --engine-num-envs mujoco=16,256,4096,16384 \\
     --threads all --time-budget 540 --case-timeout 240 --out docs/benchmarks/h100-<date>.json
 ```
+
+Simulation variants (e.g. `--env-config ls_iterations=4 --env-config solver_iterations=2`) are
+stored in each record and named in its label, so a run per variant compares in one table.
 """
 
 
