@@ -69,6 +69,21 @@ def test_heading_controller_turns_toward_and_stops_at_the_target():
     np.testing.assert_allclose(c(np.array([0.001, 0.0, 0.0, 0.0, 1.0]))[:2], 0.0)
 
 
+def test_heading_controller_acts_the_same_on_every_observation_kind():
+    """The controller reads the waypoint from any observation; the same poses give the same
+    actions whichever observation the task config names."""
+    rng = np.random.default_rng(4)
+    pos = np.concatenate([rng.uniform(-1, 1, (16, 2)), np.full((16, 1), 0.05)], axis=1)
+    quat = task.yaw_to_quat(rng.uniform(-np.pi, np.pi, 16), np)
+    target = rng.uniform(-50, 50, (16, 2))
+    actions = {}
+    for kind in task.OBSERVATION_KINDS:
+        cfg = task.TaskConfig(observation=kind)
+        actions[kind] = HeadingController(cfg)(task.observation(pos, quat, target, cfg, np))
+    for kind, a in actions.items():
+        np.testing.assert_allclose(a, actions["paper"], atol=1e-9, err_msg=kind)
+
+
 def test_heading_baseline_random_starts(model_path, tmp_path):
     rep = run_evaluation(
         controller_kind="heading",
