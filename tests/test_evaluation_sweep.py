@@ -42,6 +42,18 @@ def test_sweep_picks_first_checkpoint_meeting_the_criterion(run_dir):
     assert (run_dir / "sweep" / "best_policy.npz").is_file()
 
 
+def test_time_to_criterion_sums_the_segments_of_a_resumed_run(tmp_path):
+    """A resumed run's progress.csv restarts its clock; the sweep adds the earlier segment."""
+    from scorpion_mjx.evaluation.sweep import _progress_rows
+
+    (tmp_path / "progress.csv").write_text(
+        "env_steps,wall_s\n0,5.0\n1000,100.0\n2000,200.0\n3000,60.0\n4000,150.0\n"
+    )
+    rows = _progress_rows(tmp_path)
+    assert [rows[s]["wall_s"] for s in (0, 1000, 2000, 3000, 4000)] == [5, 100, 200, 260, 350]
+    assert rows[3000]["segment_wall_s"] == 60.0
+
+
 def test_sweep_without_a_hit_picks_the_best(run_dir):
     res = sweep_run(run_dir, criterion=3, **SMALL)  # 3 of 2 runs: impossible
     assert not res["criterion_met"] and res["time_to_criterion_s"] is None

@@ -31,10 +31,18 @@ REPORT_SEEDS = (2, 3)
 
 
 def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
+    """progress.csv rows by env step, with ``wall_s`` summed over a resumed run's segments.
+
+    Each training process writes ``wall_s`` from its own start, so the clock restarts at a
+    ``--resume``. Where it falls from one row to the next, the earlier segment's last value
+    is added to the rest (the raw value stays as ``segment_wall_s``): time to criterion then
+    counts every segment's setup, compile and training, not the pause between them.
+    """
     path = run_dir / "progress.csv"
     if not path.is_file():
         return {}
     rows: dict[int, dict[str, float]] = {}
+    offset, last_wall = 0.0, None
     with open(path, newline="") as fh:
         for row in csv.DictReader(fh):
             try:
@@ -47,6 +55,12 @@ def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
                     vals[k] = float(v)
                 except (TypeError, ValueError):
                     pass
+            if "wall_s" in vals:
+                if last_wall is not None and vals["wall_s"] < last_wall:
+                    offset += last_wall
+                last_wall = vals["wall_s"]
+                vals["segment_wall_s"] = vals["wall_s"]
+                vals["wall_s"] += offset
             rows[step] = vals
     return rows
 
