@@ -18,6 +18,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from scorpion_mjx.figures import save_figure
 from scorpion_mjx.paths import REPO_ROOT
 
 DOCS_PAGE = REPO_ROOT / "docs" / "benchmarks.md"
@@ -199,12 +200,7 @@ def plot(records: list[dict[str, Any]], path: str | os.PathLike) -> Path | None:
     ax.set_title("Scorpion (45 dof, 20 loop closures): physics throughput")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)
 
 
 def _short_device(device: str) -> str:

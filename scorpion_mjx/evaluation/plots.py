@@ -11,13 +11,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from scorpion_mjx.evaluation.protocols import Rollout  # noqa: E402
+from scorpion_mjx.figures import save_figure  # noqa: E402
 
 
 def _save(fig, path: Path) -> str:
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path.name
+    return save_figure(fig, path, dpi=120).name
 
 
 def random_starts_plots(

@@ -18,6 +18,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from scorpion_mjx.figures import save_figure
 from scorpion_mjx.training.progress import CSV_NAME, read_csv
 
 
@@ -99,12 +100,7 @@ def plot_curves(curves: list[RunCurve], out: str | os.PathLike, title: str | Non
         ax.legend()
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return save_figure(fig, out, dpi=100)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -24,6 +24,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from scorpion_mjx.figures import save_figure
+
 CSV_NAME = "progress.csv"
 PNG_NAME = "learning_curve.png"
 TB_DIR = "tensorboard"
@@ -357,8 +359,4 @@ def plot_learning_curve(
     ax2.grid(alpha=0.3)
     ax2.legend()
     fig.suptitle(run_dir.name)
-    fig.tight_layout()
-    out = Path(out) if out else run_dir / PNG_NAME
-    fig.savefig(out, dpi=100)
-    plt.close(fig)
-    return out
+    return save_figure(fig, out or run_dir / PNG_NAME, dpi=100)
