@@ -24,14 +24,15 @@ import pytest
 
 from scorpion_mjx import task
 from scorpion_mjx.evaluation import protocols
-from scorpion_mjx.paths import models_dir, scene_path
+from scorpion_mjx.evaluation.runner import default_policy_path
+from scorpion_mjx.paths import scene_path
 
 pytest.importorskip("mujoco.mjx")
 pytest.importorskip("jax")
 
 REPO = Path(__file__).resolve().parents[1]
 STANDIN = Path(__file__).parent / "assets" / "standin_scene.xml"
-SHIPPED_POLICY = models_dir() / "policies" / "scorpion_ppo.npz"
+SHIPPED_POLICY = default_policy_path()
 STEPS = 100
 
 

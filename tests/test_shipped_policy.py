@@ -17,9 +17,9 @@ import json
 
 import pytest
 
-from scorpion_mjx.paths import models_dir
+from scorpion_mjx.evaluation.runner import default_policy_path
 
-SHIPPED_POLICY = models_dir() / "policies" / "scorpion_ppo.npz"
+SHIPPED_POLICY = default_policy_path()
 SHIPPED_RECORD = SHIPPED_POLICY.with_suffix(".json")
 PAPER_CRITERION = 24
 
