@@ -146,15 +146,19 @@ def test_cli_mjx_engine_on_the_standin(tmp_path):
 @pytest.mark.slow
 @pytest.mark.timeout(3600)
 def test_shipped_policy_agrees_between_engines(tmp_path):
-    """Converged counts within 1 of 25 and mean final errors within 2 cm, C vs MJX."""
+    """Converged counts within 1 of 25 and mean final errors within 2 cm, C vs MJX.
+
+    The C MuJoCo side is the shipped record's first check seed, which
+    ``tests/test_shipped_policy.py`` re-measures in C MuJoCo on every CI run (within one run
+    and 1 cm of the record); evaluating it again here would repeat that work.
+    """
     if not SHIPPED_POLICY.exists():
         pytest.skip(f"no shipped policy at {SHIPPED_POLICY} yet")
     from scorpion_mjx.evaluation import run_evaluation
 
-    reps = {
-        e: run_evaluation(policy_path=SHIPPED_POLICY, engine=e, progress=False)
-        for e in ("mujoco", "mjx")
-    }
-    a, b = reps["mujoco"], reps["mjx"]
-    assert abs(a["converged"] - b["converged"]) <= 1, (a["converged"], b["converged"])
-    assert abs(a["mean_final_error_cm"] - b["mean_final_error_cm"]) < 2.0
+    record = json.loads(SHIPPED_POLICY.with_suffix(".json").read_text())
+    seed, c_side = next(iter(record["check"].items()))
+    b = run_evaluation(policy_path=SHIPPED_POLICY, engine="mjx", seed=int(seed), progress=False)
+    assert b["runs"] == c_side["runs"] == 25
+    assert abs(c_side["converged"] - b["converged"]) <= 1, (c_side["converged"], b["converged"])
+    assert abs(c_side["mean_final_error_cm"] - b["mean_final_error_cm"]) < 2.0

@@ -6,9 +6,11 @@ protocol: 25 random starts, 1000 control steps, 5 cm margin over the last 10 s) 
 that played no part in training or in choosing the checkpoint. A change to the robot, the scene
 or the task math that breaks the trained gait shows up here as fewer converged runs.
 
-The paper's criterion is 24 / 25. The test holds the shipped policy to its own recorded count
-(one run of slack for floating-point differences between CPUs) and, separately, reports
-whether it meets the paper's criterion; ``scorpion_ppo.json`` says which.
+The paper's criterion is 24 / 25 on seeds unseen by training and selection. The shipped policy
+must meet it in its record and again here, on the record's first check seed, in the C MuJoCo
+replay; and it must reproduce its recorded count there (one run of slack for floating-point
+differences between CPUs) and its mean final error (within 1 cm). ``scorpion_ppo.json`` is
+written by ``python -m scorpion_mjx.evaluation.ship``.
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ def test_shipped_record_is_honest_about_the_criterion():
     assert rec["selection_seed"] not in {int(k) for k in seeds}
     meets = all(s["converged"] >= PAPER_CRITERION for s in seeds.values())
     assert rec["meets_paper_criterion"] == meets
+    assert meets, f"the shipped policy's record misses the paper's criterion: {seeds}"
 
 
 @pytest.mark.timeout(1200)
@@ -47,6 +50,10 @@ def test_shipped_policy_converges_as_recorded():
     seed, expected = next(iter(rec["check"].items()))
     rep = run_evaluation(policy_path=SHIPPED_POLICY, seed=int(seed), plots=False, progress=False)
     assert rep["runs"] == 25
+    assert rep["converged"] >= PAPER_CRITERION, (
+        f"shipped policy converged in {rep['converged']}/25 on seed {seed}; the paper's "
+        f"criterion is {PAPER_CRITERION}/25"
+    )
     assert rep["converged"] >= expected["converged"] - 1, (
         f"shipped policy converged in {rep['converged']}/25 on seed {seed} (recorded "
         f"{expected['converged']}/25), mean final error {rep['mean_final_error_cm']:.2f} cm"
