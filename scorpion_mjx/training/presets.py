@@ -25,14 +25,18 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     1080 Ti). Measured on one H100 with the real model (JAX 0.11.2): setup + compile + first
     eval 185 s (164 s of it compiling). Measured on one H200 (JAX 0.11.2, fourth session), with
     batch 256 x 32 minibatches (the same 8,192 sequences per update) and the heading-frame
-    observation, i.e. the ``fast`` preset: 45.5k env steps/s over the training epochs.
+    observation, i.e. the ``fast`` preset: 45.5k env steps/s over the training epochs. This
+    preset itself on one H100 (fifth session): 42.4k env steps/s, 205 s of compile (the cache
+    held only the other preset's programs), eval return -108.9 -> -76.5 after 2.13M env steps.
 ``fast`` — ``paper`` with the ``heading_frame`` observation (the waypoint in the robot's heading
     frame, roll, pitch; no absolute yaw) and batch 256 x 32 minibatches; network, learning
     rate, discount and entropy are the paper's. The task is invariant to rotating the scene
     about the vertical; this observation is too, so the policy need not learn the rotation
-    from (x, y, yaw) itself. Measured on one H200: 8.5M env steps in 316 s wall (99 s of it
-    compiling), 22 / 25 converged on the sweep's selection seed and 21 and 19 / 25 on two
-    unseen seeds (mean final error 3.4-4.5 cm); one seed, one eval interval.
+    from (x, y, yaw) itself. Measured on one H100 (fifth session, 13 evals of 2.13M env steps,
+    42.1-42.7k env steps/s): training seeds 0, 1 and 2 reached >= 24 / 25 on the sweep's
+    selection seed at 4.26M / 8.52M / 6.39M env steps, 418 s (cold compile, 272 s) / 301 s /
+    235 s (compile cache warm, 30 s) into the run, and 25+25 / 25+25 / 24+25 of 25 on the two
+    unseen seeds (README "Results"). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25 (README,
