@@ -232,11 +232,15 @@ def config_from_args(args: argparse.Namespace) -> TrainConfig:
 
 
 def default_preset() -> str:
-    """``paper`` (MJX) where JAX has an accelerator, else ``cpu`` (C MuJoCo): MJX on a CPU is
-    30-100x slower than C MuJoCo, so the CPU preset is the one that trains there."""
+    """``fast`` (MJX) where JAX has an accelerator, else ``cpu`` (C MuJoCo).
+
+    ``fast`` is the preset measured to reach the paper's criterion on one GPU in minutes (all
+    three training seeds); ``paper`` (the paper's observation) stays a ``--preset`` away. MJX
+    on a CPU is 30-100x slower than C MuJoCo, so the CPU preset is the one that trains there.
+    """
     import jax
 
-    choice = "paper" if jax.default_backend() != "cpu" else "cpu"
+    choice = "fast" if jax.default_backend() != "cpu" else "cpu"
     print(
         f"preset: {choice} (JAX backend {jax.default_backend()}; --preset to choose)",
         file=sys.stderr,
