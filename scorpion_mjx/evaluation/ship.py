@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from scorpion_mjx.evaluation.runner import default_policy_path, write_json_atomic
+from scorpion_mjx.evaluation.sweep import SUMMARY_KEYS, summarize_report
 
 PAPER_CRITERION = 24
 
@@ -40,23 +41,8 @@ def protocol_text(runs: int = 25, steps: int = 1000) -> str:
     )
 
 
-SUMMARY_KEYS = (
-    "runs",
-    "converged",
-    "mean_final_error_cm",
-    "median_final_error_cm",
-    "max_final_error_cm",
-    "mean_time_to_margin_s",
-    "invalid_physics_runs",
-)
-
-
 class ShipError(RuntimeError):
     """The run cannot be shipped (no sweep, no pick, seeds mixed up)."""
-
-
-def _summary(rep: dict[str, Any]) -> dict[str, Any]:
-    return {k: rep.get(k) for k in SUMMARY_KEYS}
 
 
 def _load_json(path: Path, what: str) -> dict[str, Any]:
@@ -115,7 +101,7 @@ def build_record(
             + (pick.get("reason") or "pick")
             + f" ({sweep.get('criterion', '')}) on the selection seed",
             "seed": select_seed,
-            **{k: pick["select"].get(k) for k in SUMMARY_KEYS},
+            **{k: pick["select"].get(k) for k in SUMMARY_KEYS if k != "seed"},
         },
         "selection_seed": select_seed,
         "protocol": protocol or protocol_text(),
@@ -157,7 +143,7 @@ def ship(
     select_seed = int(sweep["select_seed"])
     checks: dict[int, dict[str, Any]] = {}
     for rep in sweep.get("report") or []:
-        checks[int(rep["seed"])] = _summary(rep)
+        checks[int(rep["seed"])] = summarize_report(rep)
     for s in extra_seeds:
         if s == select_seed:
             raise ShipError(f"extra seed {s} is the selection seed")
@@ -167,7 +153,7 @@ def ship(
             str(src), seed=s, runs=runs, steps=steps, plots=False, progress=False,
             workers=workers,
         )  # fmt: skip
-        checks[s] = _summary(rep)
+        checks[s] = summarize_report(rep)
         log(f"  seed {s}: {rep['converged']}/{rep['runs']} converged, "
             f"mean final {rep['mean_final_error_cm']:.2f} cm")  # fmt: skip
     if not checks:

@@ -65,18 +65,22 @@ def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
     return rows
 
 
-def _summary(report: dict[str, Any]) -> dict[str, Any]:
-    keys = (
-        "runs",
-        "converged",
-        "mean_final_error_cm",
-        "median_final_error_cm",
-        "max_final_error_cm",
-        "mean_time_to_margin_s",
-        "invalid_physics_runs",
-        "seed",
-    )
-    return {k: report.get(k) for k in keys}
+#: The per-seed figures a sweep (and a shipped policy's record) keeps of an evaluation report.
+SUMMARY_KEYS = (
+    "runs",
+    "converged",
+    "mean_final_error_cm",
+    "median_final_error_cm",
+    "max_final_error_cm",
+    "mean_time_to_margin_s",
+    "invalid_physics_runs",
+    "seed",
+)
+
+
+def summarize_report(report: dict[str, Any]) -> dict[str, Any]:
+    """The :data:`SUMMARY_KEYS` of a ``run_evaluation`` report."""
+    return {k: report.get(k) for k in SUMMARY_KEYS}
 
 
 def _better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
@@ -138,7 +142,7 @@ def sweep_run(
             "checkpoint": str(ckpt),
             "wall_s": row.get("wall_s"),
             "train_eval_final_distance_cm": row.get("final_distance_cm"),
-            "select": _summary(rep),
+            "select": summarize_report(rep),
         }
         entries.append(entry)
         hit = rep["converged"] >= criterion
@@ -162,7 +166,7 @@ def sweep_run(
     reports = []
     for s in report_seeds:
         rep = run_evaluation(str(best_file), seed=s, **common)
-        reports.append(_summary(rep))
+        reports.append(summarize_report(rep))
         log(
             f"  pick (step {pick['step']:,}) on report seed {s}: {rep['converged']}/{rep['runs']}"
             f" converged, mean final {rep['mean_final_error_cm']:.2f} cm"
