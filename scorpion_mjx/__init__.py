@@ -1,5 +1,7 @@
 """scorpion_mjx: the scorpion robot's waypoint task on MuJoCo/MJX."""
 
+__version__ = "0.1.0"
+
 
 def _register_gymnasium_envs() -> None:
     """Register ``scorpion_mjx/ScorpionNav-v0`` when gymnasium is installed (lazy entry point,

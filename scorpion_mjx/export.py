@@ -18,11 +18,17 @@ from scorpion_mjx.policy import Policy, PolicyFileError
 
 
 def library_versions() -> dict[str, str]:
-    """Versions of the libraries a policy was trained with (``"unknown"`` where missing)."""
+    """Versions of the libraries a policy was trained with (``"unknown"`` where missing).
+
+    scorpion_mjx's own comes from the package, so a source tree run without installing it
+    (as on the GPU machine) records it too.
+    """
     from importlib import metadata
 
-    out = {}
-    for name in ("scorpion_mjx", "brax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
+    import scorpion_mjx
+
+    out = {"scorpion_mjx": scorpion_mjx.__version__}
+    for name in ("brax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:

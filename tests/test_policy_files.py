@@ -185,3 +185,14 @@ def test_invalid_task_config(good):
     arrays["metadata"] = np.asarray(json.dumps(meta))
     with pytest.raises(PolicyFileError, match="not a valid TaskConfig"):
         Policy.load(_rewrite(good, arrays))
+
+
+def test_recorded_library_version_is_the_installed_one():
+    """The version a policy records is the package's single copy, which pip also installed."""
+    from importlib import metadata
+
+    import scorpion_mjx
+    from scorpion_mjx.export import library_versions
+
+    assert library_versions()["scorpion_mjx"] == scorpion_mjx.__version__
+    assert metadata.version("scorpion_mjx") == scorpion_mjx.__version__
