@@ -76,3 +76,32 @@ def test_sweep_rejects_bad_input(run_dir, tmp_path):
         timeout=300,
     )
     assert cli.returncode == 2 and "no checkpoints" in cli.stderr
+
+
+def test_a_second_sweep_reuses_and_keeps_earlier_results(run_dir):
+    """A resumed run's sweep (--min-step) adds to sweep.json instead of replacing it."""
+    first = sweep_run(run_dir, criterion=3, **SMALL)
+    said: list[str] = []
+    again = sweep_run(run_dir, criterion=3, min_step=2000, **{**SMALL, "log": said.append})
+    assert [e["step"] for e in again["checkpoints"]] == [1000, 2000]
+    assert again["checkpoints"] == first["checkpoints"]  # both reused, nothing re-evaluated
+    assert sum("earlier sweep" in line for line in said) == 1  # step 2000; 1000 not visited
+    on_disk = json.loads((run_dir / "sweep" / "sweep.json").read_text())
+    assert [e["step"] for e in on_disk["checkpoints"]] == [1000, 2000]
+    # Another protocol, or --fresh, evaluates again.
+    said.clear()
+    other = sweep_run(run_dir, criterion=3, **{**SMALL, "steps": 20, "log": said.append})
+    assert not any("earlier sweep" in line for line in said)
+    assert other["protocol"]["steps"] == 20
+    said.clear()
+    sweep_run(run_dir, criterion=3, fresh=True, **{**SMALL, "steps": 20, "log": said.append})
+    assert not any("earlier sweep" in line for line in said)
+
+
+def test_an_unreadable_sweep_json_is_evaluated_again(run_dir):
+    sweep_run(run_dir, criterion=3, **SMALL)
+    (run_dir / "sweep" / "sweep.json").write_text("{broken")
+    said: list[str] = []
+    res = sweep_run(run_dir, criterion=3, **{**SMALL, "log": said.append})
+    assert any("not readable" in line for line in said)
+    assert [e["step"] for e in res["checkpoints"]] == [1000, 2000]

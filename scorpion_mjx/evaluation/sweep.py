@@ -13,6 +13,8 @@ which each checkpoint was written (setup and compile included), so "time to crit
 off the same clock the run was timed with.
 
 Writes ``RUN_DIR/sweep/sweep.json`` (and the picked policy as ``RUN_DIR/sweep/best_policy.npz``).
+A later sweep of the same run under the same protocol reuses the results in it (a checkpoint
+never changes), so sweeping a resumed run evaluates only its new checkpoints.
 """
 
 from __future__ import annotations
@@ -92,6 +94,31 @@ def _better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
     return ka > kb
 
 
+def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[int, dict]:
+    """Checkpoint results of an earlier sweep of this run under the same protocol, by step.
+
+    A checkpoint never changes once training wrote it, so its result under the same protocol
+    (runs, steps, selection seed, model) is reused instead of evaluated again, and a sweep with
+    ``--min-step`` (e.g. after ``--resume``) adds to the earlier results instead of replacing
+    them. Results under another protocol, or without their exported policy, are not reused.
+    """
+    path = out_dir / "sweep.json"
+    if not path.is_file():
+        return {}
+    try:
+        old = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        log(f"  {path}: not readable ({exc}); evaluating every checkpoint again")
+        return {}
+    if old.get("protocol") != protocol:
+        return {}
+    return {
+        int(e["step"]): e
+        for e in old.get("checkpoints") or []
+        if (out_dir / f"policy_{int(e['step']):012d}.npz").is_file()
+    }
+
+
 def sweep_run(
     run_dir: str | Path,
     *,
@@ -104,9 +131,15 @@ def sweep_run(
     workers: int | None = None,
     stop_at_criterion: bool = False,
     min_step: int = 1,
+    fresh: bool = False,
     log: Any = print,
 ) -> dict[str, Any]:
-    """Evaluate the run's checkpoints (oldest first); return and write the sweep's results."""
+    """Evaluate the run's checkpoints (oldest first); return and write the sweep's results.
+
+    Checkpoints an earlier sweep of the run evaluated under the same protocol are taken from
+    its ``sweep.json`` (``fresh=True`` evaluates all again); ``min_step`` skips evaluating
+    earlier checkpoints, but earlier results already in ``sweep.json`` still count.
+    """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
     from scorpion_mjx.training.checkpoints import CheckpointError, list_checkpoints
@@ -124,12 +157,30 @@ def sweep_run(
         runs=runs, steps=steps, model_path=model_path, plots=False, progress=False,
         workers=workers,
     )  # fmt: skip
+    protocol = {
+        "runs": runs,
+        "steps": steps,
+        "select_seed": select_seed,
+        "model": str(Path(model_path).resolve()) if model_path else None,
+    }
+    cached = {} if fresh else _cached_entries(out_dir, protocol, log)
     entries: list[dict[str, Any]] = []
-    first_hit: dict[str, Any] | None = None
-    best: dict[str, Any] | None = None
     for ckpt in ckpts:
         step = int(ckpt.name)
         policy_file = out_dir / f"policy_{step:012d}.npz"
+        if step in cached:
+            entry = cached.pop(step)
+            entries.append(entry)
+            sel = entry["select"]
+            hit = sel["converged"] >= criterion
+            log(
+                f"  step {step:>12,}  {sel['converged']:>2}/{sel['runs']} converged, mean final "
+                f"{sel['mean_final_error_cm']:6.2f} cm (earlier sweep)"
+                + ("  <- criterion" if hit else "")
+            )
+            if hit and stop_at_criterion:
+                break
+            continue
         try:
             export_checkpoint(ckpt, policy_file)
         except Exception as exc:  # a bad checkpoint is reported and skipped, not fatal
@@ -151,14 +202,20 @@ def sweep_run(
             f"{rep['converged']:>2}/{rep['runs']} converged, mean final "
             f"{rep['mean_final_error_cm']:6.2f} cm" + ("  <- criterion" if hit else "")
         )
-        if hit and first_hit is None:
-            first_hit = entry
-        if _better(entry, best):
-            best = entry
         if hit and stop_at_criterion:
             break
     if not entries:
         raise CheckpointError(f"{run_dir}: no checkpoint could be exported")
+    # Earlier results below min_step count too (a later checkpoint may have been cut off by
+    # stop_at_criterion: those stay out, as they would in a fresh sweep).
+    last = entries[-1]["step"]
+    entries += [e for st, e in cached.items() if st < min_step or st < last]
+    entries.sort(key=lambda e: e["step"])
+    first_hit = next((e for e in entries if e["select"]["converged"] >= criterion), None)
+    best = None
+    for e in entries:
+        if _better(e, best):
+            best = e
     pick = first_hit or best
     pick_file = out_dir / f"policy_{pick['step']:012d}.npz"
     best_file = out_dir / "best_policy.npz"
@@ -175,6 +232,7 @@ def sweep_run(
         "run_dir": str(run_dir),
         "criterion": f">= {criterion} of {runs} runs converged (5 cm margin, last 10 s)",
         "select_seed": select_seed,
+        "protocol": protocol,
         "report_seeds": list(report_seeds),
         "criterion_met": first_hit is not None,
         "pick": {**pick, "reason": "first to meet the criterion" if first_hit else "best"},
@@ -220,7 +278,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--stop-at-criterion", action="store_true", help="stop at the first that meets it"
     )
-    ap.add_argument("--min-step", type=int, default=1, help="skip checkpoints before this step")
+    ap.add_argument(
+        "--min-step", type=int, default=1,
+        help="evaluate no checkpoint before this step (earlier results in sweep.json still count)",
+    )  # fmt: skip
+    ap.add_argument(
+        "--fresh", action="store_true",
+        help="evaluate every checkpoint again instead of reusing sweep.json's results",
+    )  # fmt: skip
     args = ap.parse_args(argv)
     from scorpion_mjx.training.checkpoints import CheckpointError
 
@@ -237,6 +302,7 @@ def main(argv: list[str] | None = None) -> int:
             workers=args.workers,
             stop_at_criterion=args.stop_at_criterion,
             min_step=args.min_step,
+            fresh=args.fresh,
         )
     except (CheckpointError, ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
