@@ -105,3 +105,18 @@ def test_an_unreadable_sweep_json_is_evaluated_again(run_dir):
     res = sweep_run(run_dir, criterion=3, **{**SMALL, "log": said.append})
     assert any("not readable" in line for line in said)
     assert [e["step"] for e in res["checkpoints"]] == [1000, 2000]
+
+
+def test_progress_rows_survive_a_line_cut_off_by_a_killed_run(tmp_path):
+    """The sweep and the plots read progress.csv with one reader; a garbled cell is None."""
+    from scorpion_mjx.evaluation.sweep import _progress_rows
+    from scorpion_mjx.training.progress import read_csv
+
+    (tmp_path / "progress.csv").write_text(
+        "env_steps,wall_s,final_distance_cm\n0,5.0,100\n1000,12.5,80\n2000,2x\n"
+    )
+    rows = read_csv(tmp_path / "progress.csv")
+    assert rows[1] == {"env_steps": 1000.0, "wall_s": 12.5, "final_distance_cm": 80.0}
+    assert rows[2]["wall_s"] is None and rows[2]["final_distance_cm"] is None
+    by_step = _progress_rows(tmp_path)
+    assert by_step[1000]["wall_s"] == 12.5 and "wall_s" not in by_step[2000]

@@ -20,7 +20,6 @@ never changes), so sweeping a resumed run evaluates only its new checkpoints.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import sys
@@ -43,27 +42,21 @@ def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
     path = run_dir / "progress.csv"
     if not path.is_file():
         return {}
+    from scorpion_mjx.training.progress import read_csv
+
     rows: dict[int, dict[str, float]] = {}
     offset, last_wall = 0.0, None
-    with open(path, newline="") as fh:
-        for row in csv.DictReader(fh):
-            try:
-                step = int(float(row["env_steps"]))
-            except (KeyError, ValueError):
-                continue
-            vals = {}
-            for k, v in row.items():
-                try:
-                    vals[k] = float(v)
-                except (TypeError, ValueError):
-                    pass
-            if "wall_s" in vals:
-                if last_wall is not None and vals["wall_s"] < last_wall:
-                    offset += last_wall
-                last_wall = vals["wall_s"]
-                vals["segment_wall_s"] = vals["wall_s"]
-                vals["wall_s"] += offset
-            rows[step] = vals
+    for row in read_csv(path):
+        if row.get("env_steps") is None:
+            continue
+        vals = {k: v for k, v in row.items() if v is not None}
+        if "wall_s" in vals:
+            if last_wall is not None and vals["wall_s"] < last_wall:
+                offset += last_wall
+            last_wall = vals["wall_s"]
+            vals["segment_wall_s"] = vals["wall_s"]
+            vals["wall_s"] += offset
+        rows[int(row["env_steps"])] = vals
     return rows
 
 

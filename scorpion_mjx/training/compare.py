@@ -46,10 +46,12 @@ def load_curve(path: str | os.PathLike, label: str | None = None) -> RunCurve:
     if not csv_path.is_file():
         raise FileNotFoundError(f"no {CSV_NAME} at {csv_path}")
     try:
-        rows = read_csv(csv_path)
-    except ValueError as exc:  # a non-numeric cell, or bytes that are not text
+        all_rows = read_csv(csv_path)
+    except ValueError as exc:  # bytes that are not text
         raise ValueError(f"{csv_path}: not a training progress CSV ({exc})") from exc
-    rows = [r for r in rows if r.get("env_steps") is not None]
+    rows = [r for r in all_rows if r.get("env_steps") is not None]
+    if not rows and all_rows:
+        raise ValueError(f"{csv_path}: not a training progress CSV (no numeric env_steps)")
     if not rows:
         raise ValueError(f"{csv_path}: no eval rows")
     # The training logger writes each step once (a resumed run's restart eval is not

@@ -307,12 +307,21 @@ class ProgressLogger:
             self._writer = None
 
 
+def _cell(v: str | None) -> float | None:
+    try:
+        return float(v) if v not in ("", None) else None
+    except ValueError:
+        return None
+
+
 def read_csv(path: str | os.PathLike) -> list[dict[str, float | None]]:
-    rows = []
+    """Rows of ``progress.csv`` as floats; an empty or unreadable cell is None.
+
+    Unreadable cells happen when a run is killed while writing its last line; the rows before
+    it are still the run's curve, so plots, comparisons and sweeps use them rather than fail.
+    """
     with open(path, newline="") as fh:
-        for r in csv.DictReader(fh):
-            rows.append({k: (float(v) if v not in ("", None) else None) for k, v in r.items()})
-    return rows
+        return [{k: _cell(v) for k, v in r.items() if k is not None} for r in csv.DictReader(fh)]
 
 
 def plot_learning_curve(
