@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 import pytest
-from test_training_checkpoints import _save
+from test_evaluation_sweep import run_dir  # noqa: F401  (the sweep tests' two-checkpoint run)
 
 from scorpion_mjx.evaluation.ship import ShipError, ship
 from scorpion_mjx.evaluation.sweep import sweep_run
@@ -19,21 +19,16 @@ SMALL = dict(runs=2, steps=30, workers=1)
 
 
 @pytest.fixture()
-def swept_run(tmp_path):
-    d = tmp_path / "run"
-    d.mkdir()
-    _save(d, 1000, seed=1)
-    _save(d, 2000, seed=2)
-    (d / "progress.csv").write_text("env_steps,wall_s\n0,5.0\n1000,12.5\n2000,20.0\n")
+def swept_run(run_dir):  # noqa: F811
     config = {
         "train": {"preset": "fast", "seed": 7, "backend": "mjx", "task": {}},
         "devices": {"platform": "gpu", "devices": ["Some GPU"], "used": 1},
         "versions": {"jax": "0.0", "brax": "0.0"},
         "argv": ["train.py", "--preset", "fast", "--seed", "7"],
     }
-    (d / "config.json").write_text(json.dumps(config))
-    sweep_run(d, criterion=0, log=lambda *_: None, **SMALL)
-    return d
+    (run_dir / "config.json").write_text(json.dumps(config))
+    sweep_run(run_dir, criterion=0, log=lambda *_: None, **SMALL)
+    return run_dir
 
 
 def test_ship_installs_policy_record_and_report(swept_run, tmp_path):

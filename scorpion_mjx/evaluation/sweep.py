@@ -78,13 +78,9 @@ def summarize_report(report: dict[str, Any]) -> dict[str, Any]:
     return {k: report.get(k) for k in SUMMARY_KEYS}
 
 
-def _better(a: dict[str, Any], b: dict[str, Any] | None) -> bool:
-    """Is sweep entry ``a`` better than ``b`` (more converged, then lower mean error)?"""
-    if b is None:
-        return True
-    ka = (a["select"]["converged"], -a["select"]["mean_final_error_cm"])
-    kb = (b["select"]["converged"], -b["select"]["mean_final_error_cm"])
-    return ka > kb
+def _rank(entry: dict[str, Any]) -> tuple[int, float]:
+    """Sweep entries order by converged runs, then by lower mean final error."""
+    return (entry["select"]["converged"], -entry["select"]["mean_final_error_cm"])
 
 
 def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[int, dict]:
@@ -160,55 +156,45 @@ def sweep_run(
     entries: list[dict[str, Any]] = []
     for ckpt in ckpts:
         step = int(ckpt.name)
-        policy_file = out_dir / f"policy_{step:012d}.npz"
-        if step in cached:
-            entry = cached.pop(step)
-            entries.append(entry)
-            sel = entry["select"]
-            hit = sel["converged"] >= criterion
-            log(
-                f"  step {step:>12,}  {sel['converged']:>2}/{sel['runs']} converged, mean final "
-                f"{sel['mean_final_error_cm']:6.2f} cm (earlier sweep)"
-                + ("  <- criterion" if hit else "")
-            )
-            if hit and stop_at_criterion:
-                break
-            continue
-        try:
-            export_checkpoint(ckpt, policy_file)
-        except Exception as exc:  # a bad checkpoint is reported and skipped, not fatal
-            log(f"  {ckpt.name}: cannot export ({exc}); skipped")
-            continue
-        rep = run_evaluation(str(policy_file), seed=select_seed, **common)
-        row = progress.get(step, {})
-        entry = {
-            "step": step,
-            "checkpoint": str(ckpt),
-            "wall_s": row.get("wall_s"),
-            "train_eval_final_distance_cm": row.get("final_distance_cm"),
-            "select": summarize_report(rep),
-        }
+        entry = cached.pop(step, None)
+        reused = entry is not None
+        if not reused:
+            policy_file = out_dir / f"policy_{step:012d}.npz"
+            try:
+                export_checkpoint(ckpt, policy_file)
+            except Exception as exc:  # a bad checkpoint is reported and skipped, not fatal
+                log(f"  {ckpt.name}: cannot export ({exc}); skipped")
+                continue
+            rep = run_evaluation(str(policy_file), seed=select_seed, **common)
+            row = progress.get(step, {})
+            entry = {
+                "step": step,
+                "checkpoint": str(ckpt),
+                "wall_s": row.get("wall_s"),
+                "train_eval_final_distance_cm": row.get("final_distance_cm"),
+                "select": summarize_report(rep),
+            }
         entries.append(entry)
-        hit = rep["converged"] >= criterion
+        sel = entry["select"]
+        hit = sel["converged"] >= criterion
         log(
             f"  step {step:>12,}  wall {entry['wall_s'] or float('nan'):7.1f}s  "
-            f"{rep['converged']:>2}/{rep['runs']} converged, mean final "
-            f"{rep['mean_final_error_cm']:6.2f} cm" + ("  <- criterion" if hit else "")
+            f"{sel['converged']:>2}/{sel['runs']} converged, mean final "
+            f"{sel['mean_final_error_cm']:6.2f} cm"
+            + (" (earlier sweep)" if reused else "")
+            + ("  <- criterion" if hit else "")
         )
         if hit and stop_at_criterion:
             break
     if not entries:
         raise CheckpointError(f"{run_dir}: no checkpoint could be exported")
-    # Earlier results below min_step count too (a later checkpoint may have been cut off by
-    # stop_at_criterion: those stay out, as they would in a fresh sweep).
+    # Earlier results before the last checkpoint visited count too (those below min_step);
+    # later ones, cut off by stop_at_criterion, stay out, as they would in a fresh sweep.
     last = entries[-1]["step"]
-    entries += [e for st, e in cached.items() if st < min_step or st < last]
+    entries += [e for st, e in cached.items() if st < last]
     entries.sort(key=lambda e: e["step"])
     first_hit = next((e for e in entries if e["select"]["converged"] >= criterion), None)
-    best = None
-    for e in entries:
-        if _better(e, best):
-            best = e
+    best = max(entries, key=_rank)  # the first of equals, i.e. the earliest
     pick = first_hit or best
     pick_file = out_dir / f"policy_{pick['step']:012d}.npz"
     best_file = out_dir / "best_policy.npz"
