@@ -321,8 +321,32 @@ def test_cli_env_config_variant_is_recorded_and_labelled(tmp_path, capsys):
     assert phys.mj_model.opt.ls_iterations == 2
 
 
+def test_env_config_parser_types_each_key():
+    got = cli.parse_env_config(
+        ["ls_iterations=4", "solver_iterations= 2", "integrator=euler", "jacobian=sparse"]
+    )
+    assert got == {
+        "ls_iterations": 4,
+        "solver_iterations": 2,
+        "integrator": "euler",
+        "jacobian": "sparse",
+    }
+    # every key the CLI accepts is a real EnvConfig field, so a parsed override constructs
+    from scorpion_mjx.envs import EnvConfig
+
+    assert EnvConfig(**got).integrator == "euler"
+
+
 @pytest.mark.parametrize(
-    "bad", ["ls_iterations", "timestep=0.01", "ls_iterations=x", "ls_iterations=0"]
+    "bad",
+    [
+        "ls_iterations",
+        "timestep=0.01",
+        "ls_iterations=x",
+        "ls_iterations=0",
+        "integrator=implicit",
+        "jacobian=4",
+    ],
 )
 def test_cli_env_config_rejects_bad_overrides(bad, capsys):
     with pytest.raises(SystemExit) as exc:

@@ -292,6 +292,30 @@ def test_config_validation(model_path):
     assert EnvConfig.from_dict(EnvConfig(target_cm=(1.0, 2.0)).to_dict()) == EnvConfig(
         target_cm=(1.0, 2.0)
     )
+    for bad in (
+        {"integrator": "implicit"},  # C MuJoCo has it, MJX does not
+        {"jacobian": "banded"},
+        {"ls_iterations": 0},
+        {"solver_iterations": -1},
+        {"warp_naconmax": 0},
+    ):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            EnvConfig(**bad)
+
+
+def test_simulation_overrides_reach_both_backends(model_path):
+    """integrator / jacobian / iteration overrides change the model each backend simulates."""
+    cfg = EnvConfig(integrator="euler", jacobian="sparse", solver_iterations=3, ls_iterations=5)
+    for backend in BACKENDS:
+        env = make_env(backend, config=cfg, model_path=model_path)
+        opt = env.mj_model.opt
+        assert opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+        assert opt.jacobian == mujoco.mjtJacobian.mjJAC_SPARSE
+        assert (opt.iterations, opt.ls_iterations) == (3, 5)
+        if backend == "mjx":
+            assert int(env.mjx_model.opt.integrator) == int(mujoco.mjtIntegrator.mjINT_EULER)
+    default = make_env("mujoco", model_path=model_path).mj_model.opt
+    assert default.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
 
 
 # ----------------------------------------------------------------------------- physics agreement

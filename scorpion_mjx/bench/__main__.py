@@ -51,6 +51,8 @@ from datetime import UTC, datetime  # noqa: E402
 from typing import Any  # noqa: E402
 
 from scorpion_mjx.bench import engines as E  # noqa: E402
+from scorpion_mjx.envs.config import INTEGRATORS as E_INTEGRATORS  # noqa: E402
+from scorpion_mjx.envs.config import JACOBIANS as E_JACOBIANS  # noqa: E402
 
 DEFAULT_SIZES = {
     "cpu": {
@@ -159,8 +161,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=[],
         metavar="KEY=VALUE",
         help="override a scorpion_mjx.envs.EnvConfig simulation setting in every case, e.g. "
-        "ls_iterations=4 or solver_iterations=2 (repeatable; stored in each record and in its "
-        "label, so variants run one after another compare in one report)",
+        "ls_iterations=4, solver_iterations=2, integrator=euler or jacobian=sparse "
+        "(repeatable; stored in each record and in its label, so variants run one after "
+        "another compare in one report)",
     )
     ap.add_argument(
         "--platform",
@@ -457,26 +460,38 @@ def fmt_rate(x: Any) -> str:
     return "-" if not x else f"{x:,.0f}"
 
 
-#: EnvConfig fields a benchmark may override (simulation settings, not the task or waypoint).
-ENV_CONFIG_KEYS = ("solver_iterations", "ls_iterations")
+#: EnvConfig fields a benchmark may override (simulation settings, not the task or waypoint):
+#: integer knobs and named choices.
+ENV_CONFIG_INTS = ("solver_iterations", "ls_iterations")
+ENV_CONFIG_CHOICES = {"integrator": E_INTEGRATORS, "jacobian": E_JACOBIANS}
+ENV_CONFIG_KEYS = ENV_CONFIG_INTS + tuple(ENV_CONFIG_CHOICES)
 
 
-def parse_env_config(items: list[str]) -> dict[str, int]:
-    """``["ls_iterations=4"]`` -> ``{"ls_iterations": 4}``; a clear ValueError otherwise."""
-    out: dict[str, int] = {}
+def parse_env_config(items: list[str]) -> dict[str, int | str]:
+    """``["ls_iterations=4", "integrator=euler"]`` -> ``{"ls_iterations": 4, "integrator":
+    "euler"}``; a clear ValueError otherwise."""
+    out: dict[str, int | str] = {}
     for item in items:
         key, sep, value = item.partition("=")
-        key = key.strip()
+        key, value = key.strip(), value.strip()
         if not sep or key not in ENV_CONFIG_KEYS:
             raise ValueError(
                 f"--env-config {item!r}: expected KEY=VALUE with KEY one of {ENV_CONFIG_KEYS}"
             )
+        if key in ENV_CONFIG_CHOICES:
+            if value not in ENV_CONFIG_CHOICES[key]:
+                raise ValueError(
+                    f"--env-config {item!r}: {key} must be one of {ENV_CONFIG_CHOICES[key]}"
+                )
+            out[key] = value
+            continue
         try:
-            out[key] = int(value)
+            number = int(value)
         except ValueError:
             raise ValueError(f"--env-config {item!r}: {key} must be an integer") from None
-        if out[key] < 1:
+        if number < 1:
             raise ValueError(f"--env-config {item!r}: {key} must be >= 1")
+        out[key] = number
     return out
 
 

@@ -296,18 +296,6 @@ def _timed_loop(call: Any, min_time_s: float, warm_s: float, max_calls: int = 10
 # ----------------------------------------------------------------------------------------
 # JAX engines: mjx, mjx-raw, warp, warp-raw, mujoco-env
 # ----------------------------------------------------------------------------------------
-def _warp_sizes(m: Any, num_envs: int) -> dict[str, int]:
-    """Generous contact / constraint capacities for MuJoCo Warp (it overflows otherwise).
-
-    Contacts: every geom that can touch the floor, 4 contacts each (box-plane gives 4).
-    Rows per world: 3 per connect, 4 per pyramidal contact of condim 3, one per limited joint.
-    """
-    can_collide = int(np.sum((m.geom_contype != 0) | (m.geom_conaffinity != 0)))
-    ncon = 4 * max(can_collide, 1)
-    njmax = 3 * int(m.neq) + 4 * ncon + int(np.sum(m.jnt_limited))
-    return {"naconmax": int(ncon * num_envs), "njmax": int(njmax)}
-
-
 def _note_env_config(rec: dict[str, Any], env_config: dict[str, Any] | None) -> None:
     """Record simulation overrides and name them in the label, so variants stay apart."""
     rec["env_config"] = dict(env_config or {})
@@ -351,14 +339,17 @@ def run_jax_rollout(
     t0 = time.perf_counter()
     cfg: dict[str, Any] = {"mjx_impl": impl} if backend == "mjx" else {"nthread": threads}
     cfg.update(env_config or {})
-    env = make_bench_env(backend, model_path, **cfg)
     if impl == "warp":
-        # The env makes its template data without capacities; MuJoCo Warp needs them.
-        from mujoco import mjx
+        # MuJoCo Warp has one contact buffer for the whole batch: size it for num_envs worlds.
+        from scorpion_mjx.envs import EnvConfig
+        from scorpion_mjx.envs.physics_mjx import warp_capacities
+        from scorpion_mjx.envs.scorpion_nav import load_model
 
-        sizes = _warp_sizes(env.mj_model, num_envs)
-        rec["warp_sizes"] = sizes
-        env.physics._data0 = mjx.make_data(env.physics.model, impl="warp", **sizes)
+        ncon, rows = warp_capacities(load_model(model_path, EnvConfig(**cfg)))
+        cfg.setdefault("warp_naconmax", ncon * num_envs)
+        cfg.setdefault("warp_njmax", rows)
+        rec["warp_sizes"] = {"naconmax": cfg["warp_naconmax"], "njmax": cfg["warp_njmax"]}
+    env = make_bench_env(backend, model_path, **cfg)
     rec["substeps"] = env.substeps
     rec["control_steps"] = control_steps
     state = start_states(env, num_envs, seed)

@@ -6,6 +6,10 @@ import dataclasses
 from typing import Any
 
 BACKENDS: tuple[str, ...] = ("mjx", "mujoco")
+#: Integrators both backends run (MJX has no ``implicit``), by their MJCF names.
+INTEGRATORS: tuple[str, ...] = ("euler", "implicitfast", "rk4")
+#: Constraint Jacobian layouts, by their MJCF names.
+JACOBIANS: tuple[str, ...] = ("dense", "sparse", "auto")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,6 +31,17 @@ class EnvConfig:
     #: both backends, so the two simulate the same model.
     solver_iterations: int | None = None
     ls_iterations: int | None = None
+    #: Override of the model's integrator (one of ``INTEGRATORS``) and of its constraint
+    #: Jacobian layout (one of ``JACOBIANS``); None keeps the MJCF's. Simulation-speed knobs
+    #: for benchmarks: a change must keep the robot acceptance figures before it is a default.
+    integrator: str | None = None
+    jacobian: str | None = None
+    #: MuJoCo Warp capacities (``mjx_impl="warp"`` only): contacts over the whole batch (Warp
+    #: keeps one contact buffer for all worlds) and constraint rows per world. None sizes them
+    #: for one world from the model (``physics_mjx.warp_capacities``); a batch needs
+    #: ``warp_naconmax`` at least ``num_envs`` times that.
+    warp_naconmax: int | None = None
+    warp_njmax: int | None = None
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
     nthread: int | None = None
 
@@ -37,6 +52,16 @@ class EnvConfig:
             raise ValueError("EnvConfig.target_half_cm must be >= 0")
         if self.mjx_impl not in ("jax", "warp"):
             raise ValueError(f"EnvConfig.mjx_impl={self.mjx_impl!r}; expected 'jax' or 'warp'")
+        if self.integrator is not None and self.integrator not in INTEGRATORS:
+            raise ValueError(
+                f"EnvConfig.integrator={self.integrator!r}; expected one of {INTEGRATORS}"
+            )
+        if self.jacobian is not None and self.jacobian not in JACOBIANS:
+            raise ValueError(f"EnvConfig.jacobian={self.jacobian!r}; expected one of {JACOBIANS}")
+        for name in ("solver_iterations", "ls_iterations", "warp_naconmax", "warp_njmax"):
+            value = getattr(self, name)
+            if value is not None and int(value) < 1:
+                raise ValueError(f"EnvConfig.{name} must be >= 1, got {value}")
         if self.nthread is not None and self.nthread < 1:
             raise ValueError("EnvConfig.nthread must be >= 1")
 

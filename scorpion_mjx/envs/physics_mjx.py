@@ -7,26 +7,83 @@ with the control held; batching is left to ``jax.vmap`` (Brax's ``VmapWrapper``)
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import mujoco
+import numpy as np
 from mujoco import mjx
 
 
+def warp_capacities(m: mujoco.MjModel) -> tuple[int, int]:
+    """(contacts, constraint rows) one world can need, for MuJoCo Warp's fixed buffers.
+
+    Contacts: 4 for every geom that can collide (a box on a plane gives 4). Rows: 3 per
+    ``connect``, 6 per other equality, 4 per pyramidal condim-3 contact, 1 per limited joint,
+    1 per dof with friction loss.
+    """
+    can_collide = int(np.sum((m.geom_contype != 0) | (m.geom_conaffinity != 0)))
+    ncon = 4 * max(can_collide, 1)
+    nconnect = int(np.sum(m.eq_type == mujoco.mjtEq.mjEQ_CONNECT))
+    rows = (
+        3 * nconnect
+        + 6 * (int(m.neq) - nconnect)
+        + 4 * ncon
+        + int(np.sum(m.jnt_limited))
+        + int(np.sum(m.dof_frictionloss > 0))
+    )
+    return ncon, rows
+
+
+def _quiet_iteration_limit(model: mjx.Model) -> mjx.Model:
+    """Keep MuJoCo Warp's overflow warnings except "solver iteration limit reached": the
+    model's few Newton iterations are a deliberate budget, hit on most steps."""
+    from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
+
+    opt_impl = model.opt._impl
+    quiet = int(opt_impl.warn_overflow) & ~int(OverflowType.ITERATIONS)
+    return model.replace(opt=model.opt.replace(_impl=opt_impl.replace(warn_overflow=quiet)))
+
+
 class MjxPhysics:
-    """Pure-JAX physics for one env (vmap it for a batch)."""
+    """Pure-JAX physics for one env (vmap it for a batch).
+
+    ``impl="warp"`` runs MuJoCo Warp kernels through MJX (CUDA GPUs): its data has fixed
+    contact and constraint buffers, ``naconmax`` contacts for the whole batch and ``njmax``
+    rows per world (defaults: :func:`warp_capacities` of one world).
+    """
 
     name = "mjx"
 
-    def __init__(self, mj_model: mujoco.MjModel, substeps: int, impl: str = "jax") -> None:
+    def __init__(
+        self,
+        mj_model: mujoco.MjModel,
+        substeps: int,
+        impl: str = "jax",
+        naconmax: int | None = None,
+        njmax: int | None = None,
+    ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         self.mj_model = mj_model
         self.substeps = int(substeps)
+        self.impl = impl
+        if impl == "warp":
+            # MuJoCo Warp never auto-resets (a diverged world stays NaN, as the env wants), and
+            # refuses a model that asks for it not to.
+            mj_model = copy.copy(mj_model)
+            mj_model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
         self.model = mjx.put_model(mj_model, impl=impl)
-        self._data0 = mjx.make_data(self.model, impl=impl)
+        if impl == "warp":
+            self.model = _quiet_iteration_limit(self.model)
+            ncon, rows = warp_capacities(mj_model)
+            self._data0 = mjx.make_data(
+                mj_model, impl="warp", naconmax=naconmax or ncon, njmax=njmax or rows
+            )
+        else:
+            self._data0 = mjx.make_data(self.model, impl=impl)
 
     def init(
         self, qpos: jax.Array, qvel: jax.Array, ctrl: jax.Array, forward: bool = True
@@ -53,6 +110,12 @@ class MjxPhysics:
 
         d, _ = jax.lax.scan(body, d, None, length=self.substeps)
         return d
+
+    @staticmethod
+    def where(done: jax.Array, fresh: mjx.Data, current: mjx.Data) -> mjx.Data:
+        """``fresh`` where ``done`` else ``current`` (inside vmap: per env). ``Data.where``
+        leaves MuJoCo Warp's shared contact/constraint buffers alone."""
+        return current.where(done, fresh)
 
     @staticmethod
     def qpos(d: mjx.Data) -> jax.Array:

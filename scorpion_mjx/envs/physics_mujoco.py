@@ -158,6 +158,11 @@ class MujocoPhysics:
         return s.replace(physics=phys, ctrl=jnp.broadcast_to(ctrl, s.ctrl.shape))
 
     @staticmethod
+    def where(done: jax.Array, fresh: CState, current: CState) -> CState:
+        """``fresh`` where ``done`` else ``current`` (inside vmap: per env)."""
+        return jax.tree_util.tree_map(lambda f, x: jnp.where(done, f, x), fresh, current)
+
+    @staticmethod
     def qpos(s: CState) -> jax.Array:
         return s.qpos
 

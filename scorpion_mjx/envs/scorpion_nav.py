@@ -69,6 +69,18 @@ def load_model(model_path: str | os.PathLike | None, config: EnvConfig) -> mujoc
         m.opt.iterations = int(config.solver_iterations)
     if config.ls_iterations is not None:
         m.opt.ls_iterations = int(config.ls_iterations)
+    if config.integrator is not None:
+        m.opt.integrator = {
+            "euler": mujoco.mjtIntegrator.mjINT_EULER,
+            "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+            "rk4": mujoco.mjtIntegrator.mjINT_RK4,
+        }[config.integrator]
+    if config.jacobian is not None:
+        m.opt.jacobian = {
+            "dense": mujoco.mjtJacobian.mjJAC_DENSE,
+            "sparse": mujoco.mjtJacobian.mjJAC_SPARSE,
+            "auto": mujoco.mjtJacobian.mjJAC_AUTO,
+        }[config.jacobian]
     return m
 
 
@@ -157,7 +169,13 @@ class ScorpionNav(brax_base.Env):
         if backend == "mjx":
             from scorpion_mjx.envs.physics_mjx import MjxPhysics
 
-            self.physics = MjxPhysics(m, self.substeps, impl=self.config.mjx_impl)
+            self.physics = MjxPhysics(
+                m,
+                self.substeps,
+                impl=self.config.mjx_impl,
+                naconmax=self.config.warp_naconmax,
+                njmax=self.config.warp_njmax,
+            )
             self.mjx_model = self.physics.model
         else:
             from scorpion_mjx.envs.physics_mujoco import MujocoPhysics
@@ -317,7 +335,7 @@ class ScorpionNav(brax_base.Env):
         info = dict(state.info)
         rng, key = jax.random.split(info["rng"])
         fresh = self._random_start(key, forward=False)
-        ps = jax.tree_util.tree_map(lambda f, x: jnp.where(invalid, f, x), fresh, ps)
+        ps = self.physics.where(invalid, fresh, ps)
         pos, _ = self.base_pose(ps)
         target = info["target_cm"]
 

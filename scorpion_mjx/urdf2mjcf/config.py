@@ -122,6 +122,14 @@ class ConversionConfig:
         "Accept inertias that violate A + B >= C and let MuJoCo balance them "
         "(compiler balanceinertia); False: such a link is an error.",
     )
+    fuse_static: bool = _f(
+        False,
+        "",
+        "fuse_static",
+        "Fuse links welded to their parent (fixed joints) into it at compile time (compiler "
+        "fusestatic): the same dynamics with fewer bodies and a shallower tree, which MJX "
+        "walks level by level.",
+    )
     package_dirs: dict = _f(
         dict, "package_dirs", "*", "package name -> folder for package:// URIs.", factory=True
     )

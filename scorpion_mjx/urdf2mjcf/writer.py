@@ -60,6 +60,7 @@ class RobotWriter:
             autolimits="true",
             inertiafromgeom="false",
             balanceinertia="true" if cfg.balance_inertia else None,
+            fusestatic="true" if cfg.fuse_static else None,
             meshdir=cfg.mesh_dir if self.robot.meshes.meshes else None,
         )
         _sub(
