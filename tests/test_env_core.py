@@ -449,3 +449,28 @@ def test_backends_give_the_same_transitions(sims, c_reference, model_path):
         np.round(np.array(errs) * 1e3, 3),
     )
     assert max(errs) < 5e-3
+
+
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("warp") is None,
+    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
+)
+def test_warp_impl_steps_like_jax_impl(model_path):
+    """EnvConfig(mjx_impl="warp") runs the same env (on CPU here, slowly) close to the JAX impl.
+
+    The two solvers are different code (Warp adds the J-dot term of connect constraints that
+    MJX-JAX lacks), so a few control steps of walking agree to a centimetre, not to float32.
+    """
+    n = 2
+    obs = {}
+    for impl in ("jax", "warp"):
+        env = make_env(
+            "mjx", config=EnvConfig(mjx_impl=impl, warp_naconmax=60 * n), model_path=model_path
+        )
+        s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), n))
+        step = jax.jit(jax.vmap(env.step))
+        for _ in range(3):
+            s = step(s, jnp.tile(jnp.array([[1.0, 0.5, 0.0]]), (n, 1)))
+        assert not np.any(np.asarray(s.metrics["invalid"]))
+        obs[impl] = np.asarray(s.obs)
+    np.testing.assert_allclose(obs["warp"], obs["jax"], atol=0.02)

@@ -31,9 +31,11 @@ def test_base_frame_points_forward_to_the_claws(sim):
     sim.reset()
     m, d = sim.model, sim.data
     for side in ("left", "right"):
-        chela = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"chela_{side}")
-        stinger = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "stinger")
-        assert d.xpos[chela][0] > 0.1 > -0.1 > d.xpos[stinger][0]
+        # geoms, not bodies: the stinger is welded to the tail and fused into it at compile time
+        chela = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"chela_{side}_collision")
+        stinger = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "stinger_collision")
+        assert min(chela, stinger) >= 0
+        assert d.geom_xpos[chela][0] > 0.1 > -0.1 > d.geom_xpos[stinger][0]
     base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
     np.testing.assert_allclose(d.xmat[base].reshape(3, 3), np.eye(3), atol=1e-12)
 
@@ -107,9 +109,12 @@ def test_collision_only_with_the_floor(sim):
             continue
         # robot geoms can never collide with each other ...
         assert m.geom_contype[g] == 0
-        # ... and only feet, body, stinger and claws may touch the floor
-        body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, m.geom_bodyid[g])
-        assert body == "base" or "_leg" in body or body in ("stinger", "chela_left", "chela_right")
+        # ... and only feet, body, stinger and claws may touch the floor (named by geom: the
+        # stinger is welded to the tail and fused into it at compile time)
+        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g)
+        assert name in ("base_collision", "stinger_collision") or (
+            name.endswith("_collision") and ("_leg" in name or name.startswith("chela_"))
+        ), name
 
 
 @pytest.mark.timeout(900)

@@ -24,6 +24,8 @@ from scorpion_mjx.paths import REPO_ROOT
 DOCS_PAGE = REPO_ROOT / "docs" / "benchmarks.md"
 PLOT_PATH = REPO_ROOT / "docs" / "images" / "bench_steps_per_s.png"
 RESULTS_GLOB = str(REPO_ROOT / "docs" / "benchmarks" / "*.json")
+#: Stage profiles (``python -m scorpion_mjx.bench.stages --out ...``), one JSON record a file.
+STAGES_GLOB = str(REPO_ROOT / "docs" / "benchmarks" / "stages" / "*.json")
 
 REQUIRED = {
     "engine": str,
@@ -308,8 +310,20 @@ def summary_rows(recs: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return sorted(best.values(), key=lambda r: -r["physics_steps_per_s"])
 
 
+STAGES_INTRO = """\
+## Where an MJX step spends its time
+
+`python -m scorpion_mjx.bench.stages --num-envs N --out docs/benchmarks/stages/<name>.json`
+times each stage of `mjx.step` (JAX implementation) alone on a batch of walking scorpions:
+milliseconds per batched physics step, and the stage's share of the stages' sum. Stages are
+timed apart, so their sum exceeds the full step by what XLA fuses across their boundaries.
+"""
+
+
 def render_markdown(
-    records: list[dict[str, Any]], plot_rel: str | None = "images/bench_steps_per_s.png"
+    records: list[dict[str, Any]],
+    plot_rel: str | None = "images/bench_steps_per_s.png",
+    stage_records: list[dict[str, Any]] | None = None,
 ) -> str:
     engine_table = "\n".join(
         ["| engine | what is timed |", "|---|---|"] + [f"| {a} | {b} |" for a, b in ENGINE_NOTES]
@@ -379,6 +393,11 @@ def render_markdown(
     )
     if unavailable:
         parts.append("## Not measured\n\n" + "\n".join(f"- {u}" for u in unavailable) + "\n")
+    if stage_records:
+        from scorpion_mjx.bench import stages
+
+        parts.append(STAGES_INTRO)
+        parts.append(stages.markdown(stage_records) + "\n")
     return "\n".join(parts).rstrip() + "\n"
 
 
@@ -386,13 +405,15 @@ def render_docs(
     paths: Iterable[str | os.PathLike],
     docs_path: str | os.PathLike = DOCS_PAGE,
     plot_path: str | os.PathLike = PLOT_PATH,
+    stages_glob: str = STAGES_GLOB,
 ) -> tuple[Path, Path | None]:
     records = load(paths)
+    stage_records = [json.loads(Path(p).read_text()) for p in sorted(glob.glob(stages_glob))]
     docs_path, plot_path = Path(docs_path), Path(plot_path)
     png = plot(records, plot_path)
     rel = os.path.relpath(plot_path, docs_path.parent) if png else None
     docs_path.parent.mkdir(parents=True, exist_ok=True)
-    docs_path.write_text(render_markdown(records, rel))
+    docs_path.write_text(render_markdown(records, rel, stage_records))
     return docs_path, png
 
 

@@ -133,8 +133,14 @@ def profile_stages(
     def repeated(fn: Callable[[Any, Any], Any]) -> Callable[[Any], Any]:
         vfn = jax.vmap(fn, in_axes=(None, 0))
 
+        def body(c: Any, _: Any) -> tuple[Any, None]:
+            # The barrier keeps XLA from seeing the fields a stage passes through unchanged as
+            # loop-invariant and hoisting the whole stage out of the scan (it did: timed without
+            # it, the stages summed to a fifth of the full step).
+            return jax.lax.optimization_barrier(vfn(mx, c)), None
+
         def run(d: Any) -> Any:
-            out, _ = jax.lax.scan(lambda c, _: (vfn(mx, c), None), d, None, length=repeats)
+            out, _ = jax.lax.scan(body, d, None, length=repeats)
             return out
 
         return run
@@ -212,6 +218,44 @@ def format_record(rec: dict[str, Any]) -> str:
     lines.append(
         f"{'full mjx.step':17s} {rec['full_step_ms']:9.3f}   "
         f"({rec['physics_steps_per_s']:,.0f} physics steps/s)"
+    )
+    return "\n".join(lines)
+
+
+def markdown(records: list[dict[str, Any]]) -> str:
+    """Stage profiles side by side as one markdown table (ms per batch step), for the docs."""
+    if not records:
+        return ""
+    heads = []
+    for r in records:
+        variant = ", ".join(f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items()))
+        m = r["model"]
+        heads.append(
+            f"{r['device']}, {r['num_envs']:,} envs, depth {m['tree_depth']}, "
+            f"{m['iterations']}/{m['ls_iterations']} it" + (f" [{variant}]" if variant else "")
+        )
+    lines = [
+        "| stage | " + " | ".join(heads) + " |",
+        "|---|" + "---|" * len(records),
+    ]
+    for name in STAGES:
+        cells = []
+        for r in records:
+            s = next((x for x in r["stages"] if x["stage"] == name), None)
+            cells.append(
+                "-" if s is None else f"{s['ms_per_step']:.3f} ({100 * s['share_of_sum']:.0f}%)"
+            )
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines.append(
+        "| sum of stages | " + " | ".join(f"{r['sum_of_stages_ms']:.3f}" for r in records) + " |"
+    )
+    lines.append(
+        "| **full `mjx.step`** | "
+        + " | ".join(
+            f"**{r['full_step_ms']:.3f}** ({r['physics_steps_per_s']:,.0f} physics steps/s)"
+            for r in records
+        )
+        + " |"
     )
     return "\n".join(lines)
 
