@@ -321,6 +321,18 @@ def test_cli_env_config_variant_is_recorded_and_labelled(tmp_path, capsys):
     assert phys.mj_model.opt.ls_iterations == 2
 
 
+def test_cli_model_variant_is_named_in_the_label(tmp_path):
+    from scorpion_mjx import paths
+
+    out = tmp_path / "bench.json"
+    argv = ["--quick", "--engines", "mujoco", "--in-process", "--platform", "cpu", "--threads", "1"]
+    scene = str(paths.scene_path())
+    assert cli.main([*argv, "--model", scene, "--out", str(out)]) == 0
+    (rec,) = json.loads(out.read_text())
+    assert rec["model_path"] == scene
+    assert rec["label"] == f"C MuJoCo rollout, 1 thread [model={scene}]"
+
+
 def test_env_config_parser_types_each_key():
     got = cli.parse_env_config(
         ["ls_iterations=4", "solver_iterations= 2", "integrator=euler", "jacobian=sparse"]

@@ -3,7 +3,7 @@
      scorpion-urdf2mjcf URDF --config CONFIG.toml --out DIR -->
 <mujoco model="scorpion">
   <compiler angle="radian" autolimits="true" inertiafromgeom="false" fusestatic="true"/>
-  <option timestep="0.00666666666667" integrator="implicitfast" solver="Newton" iterations="4" ls_iterations="8" cone="pyramidal" jacobian="auto" gravity="0 0 -9.81"/>
+  <option timestep="0.00666666666667" integrator="implicitfast" solver="Newton" iterations="4" ls_iterations="4" cone="pyramidal" jacobian="auto" gravity="0 0 -9.81"/>
   <default>
     <default class="scorpion">
       <joint armature="0.0001" damping="0" frictionloss="0"/>

@@ -296,11 +296,18 @@ def _timed_loop(call: Any, min_time_s: float, warm_s: float, max_calls: int = 10
 # ----------------------------------------------------------------------------------------
 # JAX engines: mjx, mjx-raw, warp, warp-raw, mujoco-env
 # ----------------------------------------------------------------------------------------
-def _note_env_config(rec: dict[str, Any], env_config: dict[str, Any] | None) -> None:
-    """Record simulation overrides and name them in the label, so variants stay apart."""
+def _note_env_config(
+    rec: dict[str, Any], env_config: dict[str, Any] | None, model_path: str | None = None
+) -> None:
+    """Record simulation overrides and a non-default model, and name them in the label, so
+    variants stay apart in one report."""
     rec["env_config"] = dict(env_config or {})
-    if env_config:
-        rec["label"] += " [" + ", ".join(f"{k}={v}" for k, v in sorted(env_config.items())) + "]"
+    rec["model_path"] = str(model_path) if model_path else None
+    tags = [f"{k}={v}" for k, v in sorted((env_config or {}).items())]
+    if model_path:
+        tags.insert(0, f"model={model_path}")
+    if tags:
+        rec["label"] += " [" + ", ".join(tags) + "]"
 
 
 def run_jax_rollout(
@@ -334,7 +341,7 @@ def run_jax_rollout(
     else:
         rec["device"], rec["platform"] = jax_device()
     rec["mjx_impl"] = impl if backend == "mjx" else None
-    _note_env_config(rec, env_config)
+    _note_env_config(rec, env_config, model_path)
 
     t0 = time.perf_counter()
     cfg: dict[str, Any] = {"mjx_impl": impl} if backend == "mjx" else {"nthread": threads}
@@ -435,7 +442,7 @@ def run_mujoco(
     threads = int(threads or cpu_count())
     label = f"C MuJoCo rollout, {threads} thread" + ("s" if threads > 1 else "")
     rec = base_record("mujoco", label, num_envs, threads=threads)
-    _note_env_config(rec, env_config)
+    _note_env_config(rec, env_config, model_path)
     t0 = time.perf_counter()
     env = make_bench_env("mujoco", model_path, nthread=threads, **(env_config or {}))
     phys = env.physics
@@ -533,7 +540,7 @@ def run_ppo(
     if env_config:
         cfg = cfg.replace(env_config={**cfg.env_config, **env_config})
     rec = base_record("ppo", f"Brax PPO training ({backend} backend)", num_envs)
-    _note_env_config(rec, env_config)
+    _note_env_config(rec, env_config, model_path)
     if backend == "mjx":
         rec["device"], rec["platform"] = jax_device()
     else:

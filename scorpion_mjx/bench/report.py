@@ -248,7 +248,10 @@ INTRO = """\
 
 Rollout throughput of the scorpion (`models/mjcf/scene.xml`: 45 dof, 20 equality `connect` loop
 closures, floor-only contacts; timestep 1/150 s, i.e. 15 physics substeps per 0.1 s control
-step, since the second session: each device section says the substeps its records ran at)
+step, since the second session: each device section says the substeps its records ran at;
+since the sixth session its welded links are fused at compile time and the Newton solver
+runs 4 line-search iterations instead of 8, with the robot's acceptance figures unchanged:
+records of other models or settings name them in their label)
 on every engine the project can run, from the same random starts (`env.reset`) under the same
 seeded action stream (policy actions in [-1, 1]^3 held for each control step and mapped to
 actuator controls by `task.action_to_controls`).
@@ -287,8 +290,9 @@ python -m scorpion_mjx.bench --engines mjx,ppo,mjx-raw,mujoco,warp \\
     --threads all --time-budget 540 --case-timeout 240 --out docs/benchmarks/h100-<date>.json
 ```
 
-Simulation variants (e.g. `--env-config ls_iterations=4 --env-config solver_iterations=2`) are
-stored in each record and named in its label, so a run per variant compares in one table.
+Simulation variants (`--env-config ls_iterations=8`, `solver_iterations=2`,
+`integrator=euler`, `jacobian=sparse`; `--model other/scene.xml`) are stored in each record
+and named in its label, so a run per variant compares in one table.
 """
 
 
@@ -316,7 +320,8 @@ STAGES_INTRO = """\
 `python -m scorpion_mjx.bench.stages --num-envs N --out docs/benchmarks/stages/<name>.json`
 times each stage of `mjx.step` (JAX implementation) alone on a batch of walking scorpions:
 milliseconds per batched physics step, and the stage's share of the stages' sum. Stages are
-timed apart, so their sum exceeds the full step by what XLA fuses across their boundaries.
+timed apart, so their sum differs from the full step (XLA fuses and schedules across stage
+boundaries in the full step); the shares say where the time goes.
 """
 
 
