@@ -607,7 +607,8 @@ def unavailable(engine: str) -> str | None:
     if engine.startswith("warp"):
         if importlib.util.find_spec("warp") is None:
             return (
-                "MuJoCo Warp needs NVIDIA Warp (pip install warp-lang mujoco-warp) and a CUDA GPU"
+                "MuJoCo Warp needs NVIDIA Warp (pip install warp-lang, or the [warp] extra); "
+                "it is fast on CUDA GPUs and runs, slowly, on a CPU"
             )
     return None
 

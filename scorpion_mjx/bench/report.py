@@ -235,7 +235,7 @@ ENGINE_NOTES = (
         "constraints, `p.DIRECT`, one env per process (PyBullet has no batched stepping; "
         "several envs = several processes)",
     ),
-    ("MuJoCo Warp", "the env / raw physics on MJX's Warp implementation (CUDA GPUs only)"),
+    ("MuJoCo Warp", "the env / raw physics on MJX's Warp implementation (fast on CUDA GPUs)"),
     (
         "Brax PPO training",
         "the whole PPO loop (`scorpion_mjx.training.runner.run_training`): env steps/s over "
