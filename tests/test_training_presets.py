@@ -165,3 +165,12 @@ def test_evaluation_hook(monkeypatch, tmp_path):
     pm = cfg.replace(env="pointmass")
     monkeypatch.setitem(sys.modules, "scorpion_mjx.evaluation", fake)
     assert maybe_run_evaluation(tmp_path / "p.npz", tmp_path, pm, lines.append) is None
+
+
+def test_training_on_warp_is_a_clear_error():
+    from scorpion_mjx.task import TaskConfig
+    from scorpion_mjx.training.runner import make_training_env
+
+    cfg = dataclasses.replace(get_preset("smoke"), env_config={"mjx_impl": "warp"})
+    with pytest.raises(ValueError, match="not supported yet"):
+        make_training_env(cfg, TaskConfig())

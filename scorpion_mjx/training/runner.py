@@ -82,6 +82,13 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
             f"exercise the training stack without it ({exc})"
         ) from exc
     env_cfg = EnvConfig.from_dict(cfg.env_config) if cfg.env_config else EnvConfig()
+    if env_cfg.mjx_impl == "warp":
+        raise ValueError(
+            "training on MuJoCo Warp (env_config mjx_impl='warp') is not supported yet: the "
+            "training auto-reset merges batched physics states leaf by leaf, which Warp's "
+            "batch-wide contact buffers do not allow. The env itself runs on Warp; measure it "
+            "with `scorpion-bench --engines warp`."
+        )
     return make_env(backend=cfg.backend, task=task, config=env_cfg, model_path=cfg.model_path)
 
 
