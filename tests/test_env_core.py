@@ -298,6 +298,7 @@ def test_config_validation(model_path):
         {"ls_iterations": 0},
         {"solver_iterations": -1},
         {"warp_naconmax": 0},
+        {"warp_worlds": 0},
     ):
         with pytest.raises(ValueError, match=next(iter(bad))):
             EnvConfig(**bad)
@@ -464,13 +465,13 @@ def test_warp_impl_steps_like_jax_impl(model_path):
     n = 2
     obs = {}
     for impl in ("jax", "warp"):
-        env = make_env(
-            "mjx", config=EnvConfig(mjx_impl=impl, warp_naconmax=60 * n), model_path=model_path
-        )
+        env = make_env("mjx", config=EnvConfig(mjx_impl=impl, warp_worlds=n), model_path=model_path)
         s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), n))
         step = jax.jit(jax.vmap(env.step))
         for _ in range(3):
             s = step(s, jnp.tile(jnp.array([[1.0, 0.5, 0.0]]), (n, 1)))
         assert not np.any(np.asarray(s.metrics["invalid"]))
         obs[impl] = np.asarray(s.obs)
+        if impl == "warp":  # one world's contacts (4 per colliding geom, floor too), x batch
+            assert env.physics.warp_sizes["naconmax"] == 4 * 13 * n
     np.testing.assert_allclose(obs["warp"], obs["jax"], atol=0.02)

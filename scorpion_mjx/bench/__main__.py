@@ -154,17 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument(
         "--note", default=None, help="free text stored in every record (e.g. the conditions)"
     )
-    ap.add_argument("--model", default=None, help="MJCF scene (default models/mjcf/scene.xml)")
-    ap.add_argument(
-        "--env-config",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scorpion_mjx.envs.EnvConfig simulation setting in every case, e.g. "
-        "ls_iterations=4, solver_iterations=2, integrator=euler or jacobian=sparse "
-        "(repeatable; stored in each record and in its label, so variants run one after "
-        "another compare in one report)",
-    )
+    add_simulation_arguments(ap)
     ap.add_argument(
         "--platform",
         choices=("auto", "cpu", "gpu"),
@@ -465,6 +455,22 @@ def fmt_rate(x: Any) -> str:
 ENV_CONFIG_INTS = ("solver_iterations", "ls_iterations")
 ENV_CONFIG_CHOICES = {"integrator": E_INTEGRATORS, "jacobian": E_JACOBIANS}
 ENV_CONFIG_KEYS = ENV_CONFIG_INTS + tuple(ENV_CONFIG_CHOICES)
+
+
+def add_simulation_arguments(ap: argparse.ArgumentParser) -> None:
+    """``--model`` and ``--env-config`` (parsed by :func:`parse_env_config`), shared by the
+    benchmark and the stage profiler."""
+    ap.add_argument("--model", default=None, help="MJCF scene (default models/mjcf/scene.xml)")
+    ap.add_argument(
+        "--env-config",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scorpion_mjx.envs.EnvConfig simulation setting, one of "
+        f"{', '.join(ENV_CONFIG_KEYS)}, e.g. ls_iterations=8 or integrator=euler (repeatable; "
+        "stored in each record and in its label, so variants run one after another compare "
+        "in one report)",
+    )
 
 
 def parse_env_config(items: list[str]) -> dict[str, int | str]:

@@ -348,15 +348,10 @@ def run_jax_rollout(
     cfg.update(env_config or {})
     if impl == "warp":
         # MuJoCo Warp has one contact buffer for the whole batch: size it for num_envs worlds.
-        from scorpion_mjx.envs import EnvConfig
-        from scorpion_mjx.envs.physics_mjx import warp_capacities
-        from scorpion_mjx.envs.scorpion_nav import load_model
-
-        ncon, rows = warp_capacities(load_model(model_path, EnvConfig(**cfg)))
-        cfg.setdefault("warp_naconmax", ncon * num_envs)
-        cfg.setdefault("warp_njmax", rows)
-        rec["warp_sizes"] = {"naconmax": cfg["warp_naconmax"], "njmax": cfg["warp_njmax"]}
+        cfg.setdefault("warp_worlds", num_envs)
     env = make_bench_env(backend, model_path, **cfg)
+    if impl == "warp":
+        rec["warp_sizes"] = env.physics.warp_sizes
     rec["substeps"] = env.substeps
     rec["control_steps"] = control_steps
     state = start_states(env, num_envs, seed)

@@ -10,7 +10,7 @@ separately, so their sum differs from the timed full step by what XLA fuses acro
 boundaries; the report prints both.
 
     python -m scorpion_mjx.bench.stages --num-envs 16384 --out stages.json
-    python -m scorpion_mjx.bench.stages --num-envs 16384 --env-config ls_iterations=4
+    python -m scorpion_mjx.bench.stages --num-envs 16384 --env-config ls_iterations=8
 
 Only the JAX implementation has stages to time (MuJoCo Warp runs the step as Warp kernels).
 """
@@ -261,7 +261,7 @@ def markdown(records: list[dict[str, Any]]) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from scorpion_mjx.bench.__main__ import ENV_CONFIG_KEYS
+    from scorpion_mjx.bench.__main__ import add_simulation_arguments
 
     ap = argparse.ArgumentParser(
         prog="python -m scorpion_mjx.bench.stages",
@@ -272,14 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--repeats", type=int, default=15, help="steps per timed call (15)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--min-time", type=float, default=1.0, help="seconds timed per stage")
-    ap.add_argument("--model", default=None, help="MJCF scene (default models/mjcf/scene.xml)")
-    ap.add_argument(
-        "--env-config",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help=f"simulation override, one of {ENV_CONFIG_KEYS} (repeatable)",
-    )
+    add_simulation_arguments(ap)
     ap.add_argument("--note", default=None, help="free text stored in the record")
     ap.add_argument("--out", default=None, help="write the record as JSON here")
     return ap

@@ -36,10 +36,11 @@ class EnvConfig:
     #: for benchmarks: a change must keep the robot acceptance figures before it is a default.
     integrator: str | None = None
     jacobian: str | None = None
-    #: MuJoCo Warp capacities (``mjx_impl="warp"`` only): contacts over the whole batch (Warp
-    #: keeps one contact buffer for all worlds) and constraint rows per world. None sizes them
-    #: for one world from the model (``physics_mjx.warp_capacities``); a batch needs
-    #: ``warp_naconmax`` at least ``num_envs`` times that.
+    #: MuJoCo Warp capacities (``mjx_impl="warp"`` only). Warp keeps one contact buffer for
+    #: the whole batch: by default it holds ``warp_worlds`` (the batch size) times one world's
+    #: contacts (``physics_mjx.warp_capacities``); ``warp_naconmax`` sets it outright, and
+    #: ``warp_njmax`` the constraint rows per world.
+    warp_worlds: int = 1
     warp_naconmax: int | None = None
     warp_njmax: int | None = None
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
@@ -58,6 +59,8 @@ class EnvConfig:
             )
         if self.jacobian is not None and self.jacobian not in JACOBIANS:
             raise ValueError(f"EnvConfig.jacobian={self.jacobian!r}; expected one of {JACOBIANS}")
+        if self.warp_worlds < 1:
+            raise ValueError(f"EnvConfig.warp_worlds must be >= 1, got {self.warp_worlds}")
         for name in ("solver_iterations", "ls_iterations", "warp_naconmax", "warp_njmax"):
             value = getattr(self, name)
             if value is not None and int(value) < 1:

@@ -52,7 +52,8 @@ class MjxPhysics:
 
     ``impl="warp"`` runs MuJoCo Warp kernels through MJX (CUDA GPUs): its data has fixed
     contact and constraint buffers, ``naconmax`` contacts for the whole batch and ``njmax``
-    rows per world (defaults: :func:`warp_capacities` of one world).
+    rows per world (defaults: :func:`warp_capacities`, contacts times ``worlds``); the sizes
+    used are in ``warp_sizes``.
     """
 
     name = "mjx"
@@ -64,12 +65,14 @@ class MjxPhysics:
         impl: str = "jax",
         naconmax: int | None = None,
         njmax: int | None = None,
+        worlds: int = 1,
     ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         self.mj_model = mj_model
         self.substeps = int(substeps)
         self.impl = impl
+        self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
             # MuJoCo Warp never auto-resets (a diverged world stays NaN, as the env wants), and
             # refuses a model that asks for it not to.
@@ -79,9 +82,8 @@ class MjxPhysics:
         if impl == "warp":
             self.model = _quiet_iteration_limit(self.model)
             ncon, rows = warp_capacities(mj_model)
-            self._data0 = mjx.make_data(
-                mj_model, impl="warp", naconmax=naconmax or ncon, njmax=njmax or rows
-            )
+            self.warp_sizes = {"naconmax": naconmax or ncon * worlds, "njmax": njmax or rows}
+            self._data0 = mjx.make_data(mj_model, impl="warp", **self.warp_sizes)
         else:
             self._data0 = mjx.make_data(self.model, impl=impl)
 

@@ -69,18 +69,11 @@ def load_model(model_path: str | os.PathLike | None, config: EnvConfig) -> mujoc
         m.opt.iterations = int(config.solver_iterations)
     if config.ls_iterations is not None:
         m.opt.ls_iterations = int(config.ls_iterations)
+    # EnvConfig checked the names against INTEGRATORS / JACOBIANS (MJCF spellings).
     if config.integrator is not None:
-        m.opt.integrator = {
-            "euler": mujoco.mjtIntegrator.mjINT_EULER,
-            "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
-            "rk4": mujoco.mjtIntegrator.mjINT_RK4,
-        }[config.integrator]
+        m.opt.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{config.integrator.upper()}")
     if config.jacobian is not None:
-        m.opt.jacobian = {
-            "dense": mujoco.mjtJacobian.mjJAC_DENSE,
-            "sparse": mujoco.mjtJacobian.mjJAC_SPARSE,
-            "auto": mujoco.mjtJacobian.mjJAC_AUTO,
-        }[config.jacobian]
+        m.opt.jacobian = getattr(mujoco.mjtJacobian, f"mjJAC_{config.jacobian.upper()}")
     return m
 
 
@@ -175,6 +168,7 @@ class ScorpionNav(brax_base.Env):
                 impl=self.config.mjx_impl,
                 naconmax=self.config.warp_naconmax,
                 njmax=self.config.warp_njmax,
+                worlds=self.config.warp_worlds,
             )
             self.mjx_model = self.physics.model
         else:
