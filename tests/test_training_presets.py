@@ -167,10 +167,20 @@ def test_evaluation_hook(monkeypatch, tmp_path):
     assert maybe_run_evaluation(tmp_path / "p.npz", tmp_path, pm, lines.append) is None
 
 
-def test_training_on_warp_is_a_clear_error():
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("warp") is None,
+    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
+)
+def test_training_on_warp_sizes_the_contact_buffer_for_the_batch():
+    """Warp keeps one contact buffer for all envs: sized for the larger of the training and
+    evaluation batches unless the config sets it."""
     from scorpion_mjx.task import TaskConfig
     from scorpion_mjx.training.runner import make_training_env
 
-    cfg = dataclasses.replace(get_preset("smoke"), env_config={"mjx_impl": "warp"})
-    with pytest.raises(ValueError, match="not supported yet"):
-        make_training_env(cfg, TaskConfig())
+    cfg = dataclasses.replace(
+        get_preset("smoke"), backend="mjx", env_config={"mjx_impl": "warp"}, num_envs=4
+    )
+    env = make_training_env(cfg, TaskConfig())
+    assert env.config.warp_worlds == max(4, cfg.num_eval_envs)
+    cfg = dataclasses.replace(cfg, env_config={"mjx_impl": "warp", "warp_worlds": 3})
+    assert make_training_env(cfg, TaskConfig()).config.warp_worlds == 3

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import importlib.util
+
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 
 from scorpion_mjx.training.pointmass import PointMassEnv
 from scorpion_mjx.training.runner import _training_wrap_fn
@@ -51,3 +54,46 @@ def test_time_out_is_zero_at_reset_and_on_termination():
         state = jax.jit(env.step)(state, jnp.zeros((4, 3)))
         np.testing.assert_array_equal(np.asarray(state.done), 1)
         np.testing.assert_array_equal(np.asarray(state.info["time_out"]), expected)
+
+
+@pytest.mark.parametrize(
+    "impl",
+    [
+        "jax",
+        pytest.param(
+            "warp",
+            marks=pytest.mark.skipif(
+                importlib.util.find_spec("warp") is None,
+                reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
+            ),
+        ),
+    ],
+)
+def test_scorpion_restarts_merge_physics_per_env(impl):
+    """On the scorpion env the restart merges physics states through the physics' own
+    ``where``: the finished env gets the fresh start, the others keep going, and MuJoCo Warp's
+    batch-wide contact buffer stays one buffer (a leaf-by-leaf merge would break it)."""
+    from scorpion_mjx.envs import EnvConfig, make_env
+
+    n = 2
+    base = make_env("mjx", config=EnvConfig(mjx_impl=impl, warp_worlds=n))
+    env = _training_wrap_fn()(base, episode_length=2)
+    state = jax.jit(env.reset)(jax.random.split(jax.random.PRNGKey(3), n))
+    step = jax.jit(env.step)
+    walk = jnp.tile(jnp.array([[1.0, 0.0, 0.0]]), (n, 1))
+    state = step(state, walk)
+    before = np.asarray(state.pipeline_state.qpos)
+    # hold env 1's episode clock back a step: on the next step only env 0 reaches the limit
+    state.info["steps"] = state.info["steps"].at[1].set(0)
+    state = step(state, walk)
+    qpos = np.asarray(state.pipeline_state.qpos)
+    np.testing.assert_array_equal(np.asarray(state.done), [1, 0])
+    assert np.all(np.isfinite(qpos))
+    moved = np.linalg.norm(qpos[:, :2] - before[:, :2], axis=1)
+    assert moved[0] > 0.05, moved  # restarted from a fresh random start (about 1 m away)
+    assert moved[1] < 0.05, moved  # kept walking: one 0.1 s control step
+    state = step(state, walk)
+    assert np.all(np.isfinite(np.asarray(state.obs)))
+    if impl == "warp":
+        naconmax = base.physics.warp_sizes["naconmax"]
+        assert state.pipeline_state._impl.contact__dist.shape == (naconmax,)

@@ -38,12 +38,15 @@ def warp_capacities(m: mujoco.MjModel) -> tuple[int, int]:
 
 
 def _quiet_iteration_limit(model: mjx.Model) -> mjx.Model:
-    """Keep MuJoCo Warp's overflow warnings except "solver iteration limit reached": the
-    model's few Newton iterations are a deliberate budget, hit on most steps."""
+    """Keep MuJoCo Warp's overflow warnings (contact and constraint buffers) except the
+    solver's and line search's iteration limits: the model's few Newton and line-search
+    iterations are a deliberate budget (the acceptance figures hold with it), hit on most
+    steps, and a warning printed every step would flood the log."""
     from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
 
     opt_impl = model.opt._impl
-    quiet = int(opt_impl.warn_overflow) & ~int(OverflowType.ITERATIONS)
+    budgets = int(OverflowType.ITERATIONS) | int(OverflowType.LS_ITERATIONS)
+    quiet = int(opt_impl.warn_overflow) & ~budgets
     return model.replace(opt=model.opt.replace(_impl=opt_impl.replace(warn_overflow=quiet)))
 
 

@@ -21,6 +21,7 @@ Adam's moment estimates restart (a brief warm-up, not a restart of learning).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import math
@@ -82,13 +83,10 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
             f"exercise the training stack without it ({exc})"
         ) from exc
     env_cfg = EnvConfig.from_dict(cfg.env_config) if cfg.env_config else EnvConfig()
-    if env_cfg.mjx_impl == "warp":
-        raise ValueError(
-            "training on MuJoCo Warp (env_config mjx_impl='warp') is not supported yet: the "
-            "training auto-reset merges batched physics states leaf by leaf, which Warp's "
-            "batch-wide contact buffers do not allow. The env itself runs on Warp; measure it "
-            "with `scorpion-bench --engines warp`."
-        )
+    if env_cfg.mjx_impl == "warp" and "warp_worlds" not in (cfg.env_config or {}):
+        # Warp's contact buffer is shared by the batch: size it for the larger of the
+        # training and evaluation batches.
+        env_cfg = dataclasses.replace(env_cfg, warp_worlds=max(cfg.num_envs, cfg.num_eval_envs))
     return make_env(backend=cfg.backend, task=task, config=env_cfg, model_path=cfg.model_path)
 
 
@@ -167,7 +165,17 @@ def _training_wrap_fn():
                     done = jnp.reshape(done, [x.shape[0]] + [1] * (len(x.shape) - 1))
                 return jnp.where(done, x, y)
 
-            pipeline_state = jax.tree.map(where_done, fresh.pipeline_state, state.pipeline_state)
+            physics = getattr(base, "physics", None)
+            if physics is not None:
+                # The physics' own per-env merge: MuJoCo Warp data keeps contact and
+                # constraint buffers shared by the batch, which a leaf-by-leaf merge breaks.
+                pipeline_state = jax.vmap(physics.where)(
+                    state.done > 0, fresh.pipeline_state, state.pipeline_state
+                )
+            else:
+                pipeline_state = jax.tree.map(
+                    where_done, fresh.pipeline_state, state.pipeline_state
+                )
             info = dict(state.info)
             info["time_out"] = jnp.asarray(info["truncation"], state.done.dtype)
             if "target_cm" in info:
