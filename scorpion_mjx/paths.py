@@ -36,3 +36,24 @@ def scene_path() -> Path:
 
 def robot_mjcf_path() -> Path:
     return mjcf_dir() / "scorpion.xml"
+
+
+def model_digest(model_path: str | os.PathLike | None = None) -> str:
+    """SHA-256 of a compiled model's MJB bytes (default: the committed scene).
+
+    The same for any path or formatting that gives the same model, different after any edit to
+    the MJCF or the files it includes. Results cached per model (the evaluation sweep's) key
+    on it, so a model regenerated in place is never mistaken for the one they were made on.
+    """
+    import hashlib
+
+    import mujoco
+    import numpy as np
+
+    path = Path(model_path) if model_path is not None else scene_path()
+    if not path.is_file():
+        raise FileNotFoundError(f"model file not found: {path}")
+    m = mujoco.MjModel.from_xml_path(str(path))
+    buf = np.zeros(mujoco.mj_sizeModel(m), dtype=np.uint8)
+    mujoco.mj_saveModel(m, None, buf)
+    return hashlib.sha256(buf.tobytes()).hexdigest()

@@ -65,6 +65,9 @@ def test_sweep_without_a_hit_picks_the_best(run_dir):
 def test_sweep_rejects_bad_input(run_dir, tmp_path):
     with pytest.raises(ValueError, match="selection seed"):
         sweep_run(run_dir, select_seed=2, report_seeds=(2,), **SMALL)
+    with pytest.raises(FileNotFoundError, match="model file not found"):
+        sweep_run(run_dir, model_path=tmp_path / "no_such_scene.xml", **SMALL)
+    assert not (run_dir / "sweep" / "sweep.json").exists()  # nothing written before the check
     empty = tmp_path / "empty"
     empty.mkdir()
     with pytest.raises(CheckpointError, match="no checkpoints"):
@@ -96,6 +99,32 @@ def test_a_second_sweep_reuses_and_keeps_earlier_results(run_dir):
     said.clear()
     sweep_run(run_dir, criterion=3, fresh=True, **{**SMALL, "steps": 20, "log": said.append})
     assert not any("earlier sweep" in line for line in said)
+
+
+def test_a_model_edited_in_place_is_evaluated_again(run_dir, tmp_path):
+    """The cache keys on the model's contents: same path, edited file, no stale reuse."""
+    import re
+    import shutil
+
+    from scorpion_mjx.paths import mjcf_dir, model_digest
+
+    models = tmp_path / "mjcf"
+    shutil.copytree(mjcf_dir(), models)
+    scene = models / "scene.xml"
+    small = {**SMALL, "runs": 1, "model_path": scene}
+    sweep_run(run_dir, criterion=3, **small)
+    said: list[str] = []
+    sweep_run(run_dir, criterion=3, **{**small, "log": said.append})
+    assert sum("earlier sweep" in line for line in said) == 2  # unchanged: both reused
+    before = model_digest(scene)
+    robot = models / "scorpion.xml"
+    text, edits = re.subn(r'timestep="[^"]*"', 'timestep="0.005"', robot.read_text())
+    assert edits == 1
+    robot.write_text(text)  # the same path, another model
+    said.clear()
+    res = sweep_run(run_dir, criterion=3, **{**small, "log": said.append})
+    assert not any("earlier sweep" in line for line in said)
+    assert res["protocol"]["model_sha256"] == model_digest(scene) != before
 
 
 def test_an_unreadable_sweep_json_is_evaluated_again(run_dir):

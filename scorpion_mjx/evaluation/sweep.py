@@ -87,9 +87,10 @@ def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[i
     """Checkpoint results of an earlier sweep of this run under the same protocol, by step.
 
     A checkpoint never changes once training wrote it, so its result under the same protocol
-    (runs, steps, selection seed, model) is reused instead of evaluated again, and a sweep with
-    ``--min-step`` (e.g. after ``--resume``) adds to the earlier results instead of replacing
-    them. Results under another protocol, or without their exported policy, are not reused.
+    (runs, steps, selection seed, model path and contents) is reused instead of evaluated
+    again, and a sweep with ``--min-step`` (e.g. after ``--resume``) adds to the earlier
+    results instead of replacing them. Results under another protocol, or without their
+    exported policy, are not reused.
     """
     path = out_dir / "sweep.json"
     if not path.is_file():
@@ -131,6 +132,7 @@ def sweep_run(
     """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
+    from scorpion_mjx.paths import model_digest
     from scorpion_mjx.training.checkpoints import CheckpointError, list_checkpoints
 
     run_dir = Path(run_dir).resolve()
@@ -151,6 +153,8 @@ def sweep_run(
         "steps": steps,
         "select_seed": select_seed,
         "model": str(Path(model_path).resolve()) if model_path else None,
+        # the model's contents, so an edited or regenerated model is evaluated again
+        "model_sha256": model_digest(model_path),
     }
     cached = {} if fresh else _cached_entries(out_dir, protocol, log)
     entries: list[dict[str, Any]] = []
