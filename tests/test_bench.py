@@ -321,6 +321,17 @@ def test_cli_env_config_variant_is_recorded_and_labelled(tmp_path, capsys):
     assert phys.mj_model.opt.ls_iterations == 2
 
 
+def test_xla_flags_are_recorded_and_named_in_the_tables(monkeypatch):
+    monkeypatch.setenv("XLA_FLAGS", "--xla_gpu_triton_gemm_any=true")
+    rec = E.base_record("mjx", "MJX env step", 16)
+    assert rec["xla_flags"] == "--xla_gpu_triton_gemm_any=true"
+    rec.update(physics_steps_per_s=1e5, env_steps_per_s=5e3, substeps=20)
+    assert "MJX env step [XLA_FLAGS=--xla_gpu_triton_gemm_any=true]" in report.format_table([rec])
+    monkeypatch.delenv("XLA_FLAGS")
+    plain = E.base_record("mjx", "MJX env step", 16)
+    assert plain["xla_flags"] is None and "XLA_FLAGS" not in report.format_table([plain])
+
+
 def test_cli_model_variant_is_named_in_the_label(tmp_path):
     from scorpion_mjx import paths
 

@@ -226,6 +226,8 @@ def base_record(engine: str, label: str, num_envs: int, **extra: Any) -> dict[st
         "timestamp": datetime.now(UTC).isoformat(timespec="seconds"),
         "host": platform.node(),
         "nproc_env": os.environ.get("NPROC"),
+        # XLA compiler flags in effect (e.g. --xla_gpu_triton_gemm_any=true): they change speed
+        "xla_flags": os.environ.get("XLA_FLAGS"),
         "loadavg_1m": _loadavg(),
         "versions": versions(),
     }

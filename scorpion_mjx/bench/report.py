@@ -116,7 +116,10 @@ def _secs(x: Any) -> str:
 
 
 def _label(rec: dict[str, Any]) -> str:
-    return rec.get("label") or rec.get("engine", "?")
+    label = rec.get("label") or rec.get("engine", "?")
+    if rec.get("xla_flags"):
+        label += f" [XLA_FLAGS={rec['xla_flags']}]"
+    return label
 
 
 COLUMNS = (
