@@ -123,3 +123,16 @@ def test_loop_gap_in_mjx():
     assert out["mjx_finite"]
     assert out["mjx_max_loop_gap_mm"] < 1.0
     assert out["mjx_walk_dx_cm"] > 12.0  # 3 s at >= 4 cm/s
+
+
+@pytest.mark.timeout(900)
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("warp") is None,
+    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
+)
+def test_loop_gap_on_mujoco_warp():
+    """The fast GPU path (MJX's MuJoCo Warp implementation) keeps the acceptance figures too."""
+    out = A.measure_mjx_loop_gap(paths.scene_path(), seconds=3.0, impl="warp")
+    assert out["warp_finite"]
+    assert out["warp_max_loop_gap_mm"] < 1.0
+    assert out["warp_walk_dx_cm"] > 12.0

@@ -139,9 +139,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--ppo-num-envs", type=_ints, default=None, help="PPO num_envs (list)")
     ap.add_argument(
         "--ppo-backend",
-        choices=("mjx", "mujoco"),
+        choices=("mjx", "mujoco", "warp"),
         default=None,
-        help="env backend for PPO (default: mjx on GPU, mujoco on CPU)",
+        help="env backend for PPO: mjx, mujoco (C MuJoCo) or warp (mjx on MuJoCo Warp); "
+        "default mjx on GPU, mujoco on CPU",
     )
     ap.add_argument(
         "--ppo-updates", type=int, default=4, help="PPO updates to time (default 4, >= 2)"

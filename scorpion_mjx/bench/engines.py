@@ -531,13 +531,18 @@ def run_ppo(
 
     platform_ = jax.devices()[0].platform
     backend = backend or ("mjx" if platform_ != "cpu" else "mujoco")
+    label = f"Brax PPO training ({backend} backend)"
+    overrides = dict(env_config or {})  # named in the label; mjx_impl is in it already
+    if backend == "warp":  # the mjx env backend on MJX's Warp implementation
+        backend, label = "mjx", "Brax PPO training (MuJoCo Warp)"
+        env_config = {**(env_config or {}), "mjx_impl": "warp"}
     cfg = ppo_config(num_envs, backend, updates=updates, seed=seed)
     if model_path is not None:
         cfg = cfg.replace(model_path=str(model_path))
     if env_config:
         cfg = cfg.replace(env_config={**cfg.env_config, **env_config})
-    rec = base_record("ppo", f"Brax PPO training ({backend} backend)", num_envs)
-    _note_env_config(rec, env_config, model_path)
+    rec = base_record("ppo", label, num_envs)
+    _note_env_config(rec, overrides, model_path)
     if backend == "mjx":
         rec["device"], rec["platform"] = jax_device()
     else:
@@ -622,7 +627,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         env_config=dict(case.get("env_config") or {}),
     )
     try:
-        why = unavailable(engine)
+        why = unavailable("warp" if case.get("ppo_backend") == "warp" else engine)
         if why:
             return base_record(engine, engine, n, status="skipped", message=why)
         cs = int(case.get("control_steps", 2))

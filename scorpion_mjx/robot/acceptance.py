@@ -3,6 +3,7 @@
 
     python -m scorpion_mjx.robot.acceptance          # C MuJoCo figures (a few seconds)
     python -m scorpion_mjx.robot.acceptance --mjx    # also the MJX loop gap (JAX compile ~1 min)
+    python -m scorpion_mjx.robot.acceptance --warp   # also on MuJoCo Warp (the [warp] extra)
 
 Each ``measure_*`` function runs one experiment and returns plain numbers; the tests in
 ``tests/test_robot_acceptance.py`` assert the thresholds on them, and ``main`` prints them.
@@ -251,11 +252,19 @@ def model_size(sim: Sim) -> dict:
     }
 
 
-def measure_mjx_loop_gap(scene: Path | str | None = None, seconds: float = 3.0) -> dict:
-    """Largest loop gap in MJX (same options as the MJCF) while walking, then turning."""
+def measure_mjx_loop_gap(
+    scene: Path | str | None = None, seconds: float = 3.0, impl: str = "jax"
+) -> dict:
+    """Largest loop gap in MJX (same options as the MJCF) while walking, then turning.
+
+    ``impl="warp"`` measures MJX's MuJoCo Warp implementation (a different solver code, the
+    fast one on GPUs) the same way; its keys say ``warp`` instead of ``mjx``.
+    """
     import jax
     import jax.numpy as jnp
     from mujoco import mjx
+
+    from scorpion_mjx.envs.physics_mjx import MjxPhysics
 
     sim = Sim.load(scene)
     m = sim.model
@@ -266,8 +275,9 @@ def measure_mjx_loop_gap(scene: Path | str | None = None, seconds: float = 3.0) 
     ctrl = np.zeros((2 * n, m.nu), dtype=np.float32)
     ctrl[:n, [ml, mr]] = MOTOR_SPEED
     ctrl[n:, ml], ctrl[n:, mr] = MOTOR_SPEED, -MOTOR_SPEED
-    mx = mjx.put_model(m)
-    dx = mjx.put_data(m, sim.data)
+    physics = MjxPhysics(m, substeps=1, impl=impl)  # MuJoCo Warp's buffers and flags set up
+    mx = physics.model
+    dx = physics.init(sim.data.qpos, sim.data.qvel, sim.data.ctrl)
 
     @jax.jit
     def rollout(dx, ctrl):
@@ -280,14 +290,15 @@ def measure_mjx_loop_gap(scene: Path | str | None = None, seconds: float = 3.0) 
 
     final, (gaps, finite) = rollout(dx, jnp.asarray(ctrl))
     gaps = np.asarray(gaps)
+    key = "mjx" if impl == "jax" else impl
     return {
-        "mjx_max_loop_gap_mm": 1000 * float(np.max(gaps)),
-        "mjx_finite": bool(np.all(np.asarray(finite))),
-        "mjx_walk_dx_cm": 100 * float(np.asarray(final.qpos)[0] - sim.data.qpos[0]),
+        f"{key}_max_loop_gap_mm": 1000 * float(np.max(gaps)),
+        f"{key}_finite": bool(np.all(np.asarray(finite))),
+        f"{key}_walk_dx_cm": 100 * float(np.asarray(final.qpos)[0] - sim.data.qpos[0]),
     }
 
 
-def measure_all(scene: Path | str | None = None, mjx: bool = False) -> dict:
+def measure_all(scene: Path | str | None = None, mjx: bool = False, warp: bool = False) -> dict:
     sim = Sim.load(scene)
     out = {
         "names": measure_names(sim),
@@ -305,6 +316,8 @@ def measure_all(scene: Path | str | None = None, mjx: bool = False) -> dict:
     out["max_loop_gap_mm"] = max(gaps)
     if mjx:
         out["mjx"] = measure_mjx_loop_gap(scene)
+    if warp:
+        out["warp"] = measure_mjx_loop_gap(scene, impl="warp")
     return out
 
 
@@ -312,9 +325,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Print the robot's physics acceptance figures.")
     ap.add_argument("--scene", default=None, help="scene MJCF (default: models/mjcf/scene.xml)")
     ap.add_argument("--mjx", action="store_true", help="also measure the loop gap in MJX")
+    ap.add_argument(
+        "--warp",
+        action="store_true",
+        help="also measure it on MJX's MuJoCo Warp implementation (needs the [warp] extra)",
+    )
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
-    res = measure_all(args.scene, mjx=args.mjx)
+    res = measure_all(args.scene, mjx=args.mjx, warp=args.warp)
     print(json.dumps(res, indent=2, default=float))
     return 0
 
