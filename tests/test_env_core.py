@@ -456,7 +456,7 @@ def test_backends_give_the_same_transitions(sims, c_reference, model_path):
     __import__("importlib").util.find_spec("warp") is None,
     reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
 )
-def test_warp_impl_steps_like_jax_impl(model_path):
+def test_warp_impl_steps_like_jax_impl(model_path, capfd):
     """EnvConfig(mjx_impl="warp") runs the same env (on CPU here, slowly) close to the JAX impl.
 
     The two solvers are different code (Warp adds the J-dot term of connect constraints that
@@ -472,6 +472,34 @@ def test_warp_impl_steps_like_jax_impl(model_path):
             s = step(s, jnp.tile(jnp.array([[1.0, 0.5, 0.0]]), (n, 1)))
         assert not np.any(np.asarray(s.metrics["invalid"]))
         obs[impl] = np.asarray(s.obs)
-        if impl == "warp":  # one world's contacts (4 per colliding geom, floor too), x batch
-            assert env.physics.warp_sizes["naconmax"] == 4 * 13 * n
+        if impl == "warp":  # one world's most contacts (11 spheres + a box's 8 corners), x batch
+            assert env.physics.warp_sizes["naconmax"] == 19 * n
     np.testing.assert_allclose(obs["warp"], obs["jax"], atol=0.02)
+    # the buffers held every contact: Warp prints a warning when it has to skip some
+    assert "overflow" not in capfd.readouterr().out
+
+
+def test_warp_capacities_bound_each_colliding_pair():
+    """MuJoCo Warp's buffer sizes come from the pairs that can collide and the most contacts
+    Warp writes per pair: no warp needed to compute them."""
+    import mujoco
+
+    from scorpion_mjx.envs.physics_mjx import warp_capacities
+
+    xml = """<mujoco><worldbody>
+      <geom name="floor" type="plane" size="1 1 .1" contype="1" conaffinity="0"/>
+      <body pos="0 0 1"><freejoint/>
+        <geom type="box" size=".1 .1 .1" contype="0" conaffinity="1"/>
+        <geom type="sphere" size=".05" pos=".2 0 0" contype="0" conaffinity="1"/>
+      </body>
+      <body pos="1 0 1"><freejoint/>
+        <geom type="capsule" size=".05 .1" contype="0" conaffinity="1"/>
+        <geom type="sphere" size=".05" contype="0" conaffinity="0"/>
+      </body>
+    </worldbody></mujoco>"""
+    m = mujoco.MjModel.from_xml_string(xml)
+    # floor-box 8, floor-sphere 1, floor-capsule 2; robot geoms never collide with each other
+    # (contype 0) and the last sphere with nothing; rows: 4 per pyramidal condim-3 contact
+    assert warp_capacities(m) == (11, 44)
+    m.opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert warp_capacities(m) == (11, 33)

@@ -16,21 +16,63 @@ import mujoco
 import numpy as np
 from mujoco import mjx
 
+#: Most contacts MuJoCo Warp's collision functions write for one geom pair, by (sorted) type
+#: pair: a sphere or ellipsoid on a plane touches once, a capsule twice, a box's eight corners
+#: are each tested (Warp writes every corner within the margin, C MuJoCo at most four).
+_G = mujoco.mjtGeom
+_PAIR_CONTACTS: dict[tuple[int, int], int] = {
+    tuple(sorted((int(a), int(b)))): n
+    for a, b, n in (
+        (_G.mjGEOM_PLANE, _G.mjGEOM_SPHERE, 1),
+        (_G.mjGEOM_PLANE, _G.mjGEOM_ELLIPSOID, 1),
+        (_G.mjGEOM_PLANE, _G.mjGEOM_CAPSULE, 2),
+        (_G.mjGEOM_PLANE, _G.mjGEOM_BOX, 8),
+        (_G.mjGEOM_SPHERE, _G.mjGEOM_SPHERE, 1),
+        (_G.mjGEOM_SPHERE, _G.mjGEOM_CAPSULE, 1),
+        (_G.mjGEOM_SPHERE, _G.mjGEOM_BOX, 1),
+        (_G.mjGEOM_CAPSULE, _G.mjGEOM_CAPSULE, 2),
+    )
+}
+#: Any other type pair (meshes, cylinders, box-box ...): C MuJoCo's per-pair cap, mjMAXCONPAIR.
+_OTHER_PAIR_CONTACTS = 50
+
 
 def warp_capacities(m: mujoco.MjModel) -> tuple[int, int]:
-    """(contacts, constraint rows) one world can need, for MuJoCo Warp's fixed buffers.
+    """(contacts, constraint rows) one world can need at most, for MuJoCo Warp's fixed buffers.
 
-    Contacts: 4 for every geom that can collide (a box on a plane gives 4). Rows: 3 per
-    ``connect``, 6 per other equality, 4 per pyramidal condim-3 contact, 1 per limited joint,
-    1 per dof with friction loss.
+    Contacts: over every geom pair the contype/conaffinity bits let collide (and every explicit
+    ``<pair>``), the most contacts Warp writes for that pair's types (``_PAIR_CONTACTS``).
+    The scorpion: eleven spheres and one box on the floor, 11 x 1 + 8 = 19. An upper bound,
+    not a guess: Warp skips contacts beyond its buffer (with a warning), which would change
+    the physics; the same buffer holds the broadphase's candidate pairs, at least one slot
+    each. Rows: 3 per ``connect``, 6 per other equality, per contact 2 (condim - 1) for
+    pyramidal cones (condim for elliptic; 1 for condim 1), 1 per limited joint, 1 per dof
+    with friction loss. Fewer slots are less memory and fewer idle GPU threads per kernel.
     """
-    can_collide = int(np.sum((m.geom_contype != 0) | (m.geom_conaffinity != 0)))
-    ncon = 4 * max(can_collide, 1)
+    contype, conaff = m.geom_contype.astype(np.int64), m.geom_conaffinity.astype(np.int64)
+    can = (contype[:, None] & conaff[None, :]) | (conaff[:, None] & contype[None, :])
+    same_body = m.geom_bodyid[:, None] == m.geom_bodyid[None, :]
+    i, j = np.nonzero(np.triu((can != 0) & ~same_body, k=1))
+    pairs = list(zip(i.tolist(), j.tolist(), strict=True))
+    pairs += [(int(a), int(b)) for a, b in zip(m.pair_geom1, m.pair_geom2, strict=True)]
+    types = m.geom_type
+    ncon = sum(
+        _PAIR_CONTACTS.get(tuple(sorted((int(types[a]), int(types[b])))), _OTHER_PAIR_CONTACTS)
+        for a, b in pairs
+    )
+    ncon = max(ncon, 1)
+    condim = int(max(m.geom_condim.max(initial=1), m.pair_dim.max(initial=1)))
+    if condim == 1:
+        per_contact = 1
+    elif m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+        per_contact = condim
+    else:
+        per_contact = 2 * (condim - 1)
     nconnect = int(np.sum(m.eq_type == mujoco.mjtEq.mjEQ_CONNECT))
     rows = (
         3 * nconnect
         + 6 * (int(m.neq) - nconnect)
-        + 4 * ncon
+        + per_contact * ncon
         + int(np.sum(m.jnt_limited))
         + int(np.sum(m.dof_frictionloss > 0))
     )
