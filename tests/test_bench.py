@@ -376,3 +376,15 @@ def test_cli_env_config_rejects_bad_overrides(bad, capsys):
         cli.main(["--quick", "--engines", "mujoco", "--env-config", bad])
     assert exc.value.code == 2
     assert "--env-config" in capsys.readouterr().err
+
+
+def test_cases_the_parent_records_on_a_gpu_are_filed_under_it(tmp_path):
+    """A GPU case skipped (here: no time budget left) or killed by the parent is the GPU's,
+    not the host CPU's; C MuJoCo's stays the CPU's."""
+    out = tmp_path / "bench.json"
+    argv = ["--engines", "mjx,mujoco", "--platform", "gpu", "--num-envs", "4"]
+    assert cli.main([*argv, "--threads", "1", "--time-budget", "0", "--out", str(out)]) == 0
+    recs = {r["engine"]: r for r in json.loads(out.read_text())}
+    assert recs["mjx"]["status"] == "skipped" and recs["mjx"]["platform"] == "gpu"
+    assert recs["mjx"]["device"] == "gpu"
+    assert recs["mujoco"]["status"] == "skipped" and recs["mujoco"]["platform"] == "cpu"

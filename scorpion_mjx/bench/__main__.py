@@ -538,8 +538,9 @@ def main(argv: list[str] | None = None) -> int:
         os.environ["JAX_COMPILATION_CACHE_DIR"] = str(cache)  # inherited by the cases
     try:
         _sweep(
-            args, engines, platform, control_steps, min_time, run_id, records, runner, argv, t_start
-        )
+            args, engines, platform, control_steps, min_time, run_id, records, runner, argv,
+            t_start, device,
+        )  # fmt: skip
     finally:
         if tmp_cache:
             shutil.rmtree(tmp_cache, ignore_errors=True)
@@ -550,6 +551,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.out:
         print(f"wrote {args.out}", flush=True)
     return 0
+
+
+def runs_on_accelerator(engine: str, args: argparse.Namespace) -> bool:
+    """Whether ``engine`` steps on JAX's default device (PPO on C MuJoCo does not)."""
+    if engine == "ppo":
+        return args.ppo_backend != "mujoco"
+    return engine in E.JAX_ENGINES and engine != "mujoco-env"
 
 
 def _sweep(
@@ -563,6 +571,7 @@ def _sweep(
     runner: Any,
     argv: list[str] | None,
     t_start: float,
+    device: str | None = None,
 ) -> None:
 
     for engine in engines:
@@ -636,6 +645,11 @@ def _sweep(
                         )
                     if rec["status"] == "ok":
                         prev = rec
+                if platform != "cpu" and device and runs_on_accelerator(engine, args):
+                    # a case the parent recorded (skipped, timed out, crashed) ran, or would
+                    # have run, on the accelerator: file it there, not under the host CPU
+                    if rec.get("platform") == "cpu":
+                        rec["device"], rec["platform"] = device, platform
                 rec["run_id"] = run_id
                 if args.note:
                     rec["note"] = args.note
