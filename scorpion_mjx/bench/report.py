@@ -291,7 +291,12 @@ GPU (one H100, under 10 minutes; what does not fit in `--time-budget` is recorde
 python -m scorpion_mjx.bench --engines mjx,ppo,mjx-raw,mujoco,warp \\
     --num-envs 1024,4096,16384,65536,131072 --engine-num-envs mujoco=16,256,4096,16384 \\
     --threads all --time-budget 540 --case-timeout 240 --out docs/benchmarks/h100-<date>.json
+python -m scorpion_mjx.bench --engines ppo --ppo-backend warp --ppo-num-envs 8192 \
+    --case-timeout 240 --out docs/benchmarks/h100-<date>-ppo-warp.json   # PPO on MuJoCo Warp
 ```
+
+MuJoCo Warp compiles its kernels on first use (over a minute on a fresh machine, cached in
+`~/.cache/warp` after): keep `--case-timeout` above that for the first Warp case.
 
 Simulation variants (`--env-config ls_iterations=8`, `solver_iterations=2`,
 `integrator=euler`, `jacobian=sparse`; `--model other/scene.xml`) are stored in each record
