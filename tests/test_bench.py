@@ -137,7 +137,7 @@ def test_pybullet_loop_closures_hold_while_walking():
 
 
 def test_unavailable_engine_is_a_clean_skip(monkeypatch):
-    monkeypatch.setattr(E, "unavailable", lambda engine: "not here")
+    monkeypatch.setattr(E, "unavailable", lambda engine, ppo_backend=None: "not here")
     rec = quick_case("warp")
     assert rec["status"] == "skipped" and rec["message"] == "not here"
     assert report.validate_record(rec) == []
@@ -388,3 +388,14 @@ def test_cases_the_parent_records_on_a_gpu_are_filed_under_it(tmp_path):
     assert recs["mjx"]["status"] == "skipped" and recs["mjx"]["platform"] == "gpu"
     assert recs["mjx"]["device"] == "gpu"
     assert recs["mujoco"]["status"] == "skipped" and recs["mujoco"]["platform"] == "cpu"
+
+
+def test_only_warp_cases_need_warp(monkeypatch):
+    """PPO on Warp needs Warp like the Warp engines; other engines never do, whatever
+    --ppo-backend says."""
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        E.importlib.util, "find_spec", lambda name, *a: None if name == "warp" else real(name, *a)
+    )
+    assert "NVIDIA Warp" in E.unavailable("warp") and "NVIDIA Warp" in E.unavailable("ppo", "warp")
+    assert E.unavailable("mjx", "warp") is None and E.unavailable("ppo", "mjx") is None

@@ -575,7 +575,7 @@ def _sweep(
 ) -> None:
 
     for engine in engines:
-        why = E.unavailable(engine)
+        why = E.unavailable(engine, args.ppo_backend)
         if why:
             print(f"[{engine}] skipped: {why}", flush=True)
             rec = E.base_record(engine, engine, 0, status="skipped", message=why)
@@ -645,11 +645,11 @@ def _sweep(
                         )
                     if rec["status"] == "ok":
                         prev = rec
-                if platform != "cpu" and device and runs_on_accelerator(engine, args):
+                on_host = rec.get("platform") == "cpu"
+                if on_host and platform != "cpu" and device and runs_on_accelerator(engine, args):
                     # a case the parent recorded (skipped, timed out, crashed) ran, or would
                     # have run, on the accelerator: file it there, not under the host CPU
-                    if rec.get("platform") == "cpu":
-                        rec["device"], rec["platform"] = device, platform
+                    rec["device"], rec["platform"] = device, platform
                 rec["run_id"] = run_id
                 if args.note:
                     rec["note"] = args.note

@@ -602,11 +602,12 @@ def run_ppo(
 # ----------------------------------------------------------------------------------------
 # dispatch
 # ----------------------------------------------------------------------------------------
-def unavailable(engine: str) -> str | None:
-    """Why ``engine`` cannot run here (None if it can)."""
+def unavailable(engine: str, ppo_backend: str | None = None) -> str | None:
+    """Why ``engine`` cannot run here (None if it can); ``ppo`` with ``ppo_backend="warp"``
+    needs what the Warp engines need."""
     if engine == "pybullet" and importlib.util.find_spec("pybullet") is None:
         return "pybullet is not installed (pip install pybullet, or the [bullet] extra)"
-    if engine.startswith("warp"):
+    if engine.startswith("warp") or (engine == "ppo" and ppo_backend == "warp"):
         if importlib.util.find_spec("warp") is None:
             return (
                 "MuJoCo Warp needs NVIDIA Warp (pip install warp-lang, or the [warp] extra); "
@@ -627,7 +628,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         env_config=dict(case.get("env_config") or {}),
     )
     try:
-        why = unavailable("warp" if case.get("ppo_backend") == "warp" else engine)
+        why = unavailable(engine, case.get("ppo_backend"))
         if why:
             return base_record(engine, engine, n, status="skipped", message=why)
         cs = int(case.get("control_steps", 2))
