@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 import pytest
 from brax.envs.wrappers import training as brax_training
+from markers import needs_warp
 
 from scorpion_mjx import task
 from scorpion_mjx.envs import EnvConfig, ScorpionNav, State, default_model_path, make_env
@@ -452,10 +453,7 @@ def test_backends_give_the_same_transitions(sims, c_reference, model_path):
     assert max(errs) < 5e-3
 
 
-@pytest.mark.skipif(
-    __import__("importlib").util.find_spec("warp") is None,
-    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
-)
+@needs_warp
 def test_warp_impl_steps_like_jax_impl(model_path, capfd):
     """EnvConfig(mjx_impl="warp") runs the same env (on CPU here, slowly) close to the JAX impl.
 

@@ -11,6 +11,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx import paths
 from scorpion_mjx.robot import acceptance as A
@@ -126,10 +127,7 @@ def test_loop_gap_in_mjx():
 
 
 @pytest.mark.timeout(900)
-@pytest.mark.skipif(
-    __import__("importlib").util.find_spec("warp") is None,
-    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
-)
+@needs_warp
 def test_loop_gap_on_mujoco_warp():
     """The fast GPU path (MJX's MuJoCo Warp implementation) keeps the acceptance figures too."""
     out = A.measure_mjx_loop_gap(paths.scene_path(), seconds=3.0, impl="warp")

@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx.training.cli import build_parser, config_from_args, main
 from scorpion_mjx.training.presets import PRESETS, TrainConfig, get_preset
@@ -167,10 +168,7 @@ def test_evaluation_hook(monkeypatch, tmp_path):
     assert maybe_run_evaluation(tmp_path / "p.npz", tmp_path, pm, lines.append) is None
 
 
-@pytest.mark.skipif(
-    __import__("importlib").util.find_spec("warp") is None,
-    reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
-)
+@needs_warp
 def test_training_on_warp_sizes_the_contact_buffer_for_the_batch():
     """Warp keeps one contact buffer for all envs: sized for the larger of the training and
     evaluation batches unless the config sets it."""

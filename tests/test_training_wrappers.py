@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import importlib.util
-
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx.training.pointmass import PointMassEnv
 from scorpion_mjx.training.runner import _training_wrap_fn
@@ -60,13 +59,7 @@ def test_time_out_is_zero_at_reset_and_on_termination():
     "impl",
     [
         "jax",
-        pytest.param(
-            "warp",
-            marks=pytest.mark.skipif(
-                importlib.util.find_spec("warp") is None,
-                reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
-            ),
-        ),
+        pytest.param("warp", marks=needs_warp),
     ],
 )
 def test_scorpion_restarts_merge_physics_per_env(impl):
