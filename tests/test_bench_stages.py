@@ -6,6 +6,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from markers import needs_warp
 from mujoco import mjx
 
 from scorpion_mjx.bench import engines as E
@@ -64,3 +65,64 @@ def test_cli_rejects_bad_arguments(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         stages.main(argv)
     assert exc.value.code == 2
+
+
+# --- MuJoCo Warp scope profile (scorpion_mjx.bench.warp_stages) ---------------------------
+def test_warp_trace_is_flattened_in_pipeline_order_and_averaged_over_launches():
+    from scorpion_mjx.bench import warp_stages
+
+    one = {"forward": ((2.0,), {"solve": ((0.5, 0.7), {})}), "implicit": ((0.1,), {})}
+    two = {"forward": ((4.0,), {"solve": ((0.5, 0.3), {})}), "implicit": ((0.3,), {})}
+    trace = warp_stages.merge_traces(warp_stages.merge_traces({}, one), two)
+    rows = warp_stages.flatten_trace(trace, steps=2)
+    assert [r["stage"] for r in rows] == ["forward", "forward/solve", "implicit"]
+    assert [r["depth"] for r in rows] == [0, 1, 0]
+    assert rows[0]["ms_per_step"] == pytest.approx(3.0)
+    assert rows[1]["ms_per_step"] == pytest.approx(1.0)  # two solves per step, 2.0 ms / 2
+    assert rows[1]["calls_per_step"] == pytest.approx(2.0)
+    assert rows[2]["ms_per_step"] == pytest.approx(0.2)
+
+
+def test_warp_profile_without_warp_is_a_clear_cli_error(monkeypatch, capsys):
+    monkeypatch.setattr(E, "unavailable", lambda engine, *a: "no warp here")
+    with pytest.raises(SystemExit) as exc:
+        stages.main(["--impl", "warp", "--num-envs", "4"])
+    assert exc.value.code == 2
+    assert "no warp here" in capsys.readouterr().err
+
+
+@needs_warp
+def test_warp_profile_refuses_a_device_without_cuda_events(capsys):
+    import warp as wp
+
+    wp.init()
+    if wp.get_device().is_cuda:
+        pytest.skip("a CUDA device is here: the profile runs")
+    assert stages.main(["--impl", "warp", "--num-envs", "4"]) == 2
+    assert "CUDA events" in capsys.readouterr().err
+
+
+@needs_warp
+def test_warp_batch_steps_as_the_env_physics_does():
+    """The profile steps MuJoCo Warp's own data built from env states; one physics step of it
+    must be the env's physics step on MJX's Warp implementation from the same states."""
+    import warp as wp
+    from mujoco.mjx.third_party import mujoco_warp as mjw
+
+    from scorpion_mjx.bench import warp_stages
+
+    n = 4
+    env = E.make_bench_env("mjx", None, mjx_impl="warp", warp_worlds=n)
+    states = warp_stages.warm_states(env, n, seed=3, control_steps=1)
+    _, m, d = warp_stages.warp_batch(env, states)
+    for _ in range(env.substeps):
+        mjw.step(m, d)
+    wp.synchronize()
+
+    start = E.start_states(env, n, seed=3)
+    table = jnp.asarray(E.action_table(3))
+    after_one = jax.jit(jax.vmap(env.step))(start, table[0][jnp.arange(n) % table.shape[1]])
+    ps = after_one.pipeline_state
+    expected = jax.jit(jax.vmap(env.physics.step))(ps, ps.ctrl)
+    np.testing.assert_allclose(d.qpos.numpy(), np.asarray(expected.qpos), atol=2e-4)
+    np.testing.assert_allclose(d.qvel.numpy(), np.asarray(expected.qvel), atol=2e-2)

@@ -12,7 +12,10 @@ boundaries; the report prints both.
     python -m scorpion_mjx.bench.stages --num-envs 16384 --out stages.json
     python -m scorpion_mjx.bench.stages --num-envs 16384 --env-config ls_iterations=8
 
-Only the JAX implementation has stages to time (MuJoCo Warp runs the step as Warp kernels).
+``--impl warp`` profiles MuJoCo Warp instead, from the CUDA events of its own pipeline
+scopes (:mod:`scorpion_mjx.bench.warp_stages`; CUDA GPUs only):
+
+    python -m scorpion_mjx.bench.stages --impl warp --num-envs 16384 --out warp-stages.json
 """
 
 from __future__ import annotations
@@ -269,6 +272,12 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     ap.add_argument("--num-envs", type=int, default=None, help="batch (GPU 16384, CPU 32)")
+    ap.add_argument(
+        "--impl",
+        choices=("jax", "warp"),
+        default="jax",
+        help="MJX-JAX stages timed one by one (jax), or MuJoCo Warp's scope events (warp, CUDA)",
+    )
     ap.add_argument("--repeats", type=int, default=15, help="steps per timed call (15)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--min-time", type=float, default=1.0, help="seconds timed per stage")
@@ -295,16 +304,37 @@ def main(argv: list[str] | None = None) -> int:
 
     gpu = jax.devices()[0].platform != "cpu"
     num_envs = args.num_envs or (16384 if gpu else 32)
-    rec = profile_stages(
-        num_envs,
-        repeats=args.repeats,
-        seed=args.seed,
-        min_time_s=args.min_time,
-        model_path=args.model,
-        env_config=env_config,
-    )
+    if args.impl == "warp":
+        from scorpion_mjx.bench import warp_stages
+
+        why = E.unavailable("warp")
+        if why:
+            ap.error(why)
+        try:
+            rec = warp_stages.profile_warp_stages(
+                num_envs,
+                launches=args.repeats,
+                seed=args.seed,
+                min_time_s=args.min_time,
+                model_path=args.model,
+                env_config=env_config,
+            )
+        except RuntimeError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        text = warp_stages.format_record(rec)
+    else:
+        rec = profile_stages(
+            num_envs,
+            repeats=args.repeats,
+            seed=args.seed,
+            min_time_s=args.min_time,
+            model_path=args.model,
+            env_config=env_config,
+        )
+        text = format_record(rec)
     rec["note"] = args.note
-    print(format_record(rec))
+    print(text)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(json.dumps(rec, indent=1) + "\n")

@@ -84,12 +84,24 @@ def _quiet_iteration_limit(model: mjx.Model) -> mjx.Model:
     solver's and line search's iteration limits: the model's few Newton and line-search
     iterations are a deliberate budget (the acceptance figures hold with it), hit on most
     steps, and a warning printed every step would flood the log."""
+    opt_impl = model.opt._impl
+    quiet = int(opt_impl.warn_overflow) & ~warp_iteration_budget_bits()
+    return model.replace(opt=model.opt.replace(_impl=opt_impl.replace(warn_overflow=quiet)))
+
+
+def warp_iteration_budget_bits() -> int:
+    """MuJoCo Warp's ``warn_overflow`` bits of the solver and line-search iteration limits."""
     from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
 
-    opt_impl = model.opt._impl
-    budgets = int(OverflowType.ITERATIONS) | int(OverflowType.LS_ITERATIONS)
-    quiet = int(opt_impl.warn_overflow) & ~budgets
-    return model.replace(opt=model.opt.replace(_impl=opt_impl.replace(warn_overflow=quiet)))
+    return int(OverflowType.ITERATIONS) | int(OverflowType.LS_ITERATIONS)
+
+
+def warp_ready_model(mj_model: mujoco.MjModel) -> mujoco.MjModel:
+    """A copy of ``mj_model`` MuJoCo Warp accepts: Warp never auto-resets (a diverged world
+    stays NaN, as the env wants), and refuses a model that asks for it not to."""
+    mj_model = copy.copy(mj_model)
+    mj_model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
+    return mj_model
 
 
 class MjxPhysics:
@@ -119,10 +131,7 @@ class MjxPhysics:
         self.impl = impl
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
-            # MuJoCo Warp never auto-resets (a diverged world stays NaN, as the env wants), and
-            # refuses a model that asks for it not to.
-            mj_model = copy.copy(mj_model)
-            mj_model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
+            mj_model = warp_ready_model(mj_model)
         self.model = mjx.put_model(mj_model, impl=impl)
         if impl == "warp":
             self.model = _quiet_iteration_limit(self.model)
