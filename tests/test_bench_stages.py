@@ -126,3 +126,38 @@ def test_warp_batch_steps_as_the_env_physics_does():
     expected = jax.jit(jax.vmap(env.physics.step))(ps, ps.ctrl)
     np.testing.assert_allclose(d.qpos.numpy(), np.asarray(expected.qpos), atol=2e-4)
     np.testing.assert_allclose(d.qvel.numpy(), np.asarray(expected.qvel), atol=2e-2)
+
+
+def _warp_stage_record() -> dict:
+    return {
+        "engine": "warp-stages",
+        "device": "NVIDIA H100 80GB HBM3",
+        "num_envs": 16384,
+        "env_config": {},
+        "model": {"nv": 45, "neq": 20, "iterations": 4, "ls_iterations": 4, "is_sparse": True},
+        "warp_sizes": {"naconmax": 311296, "njmax": 141},
+        "nacon": 60000,
+        "nefc_mean": 77.5,
+        "stages": [
+            {"stage": "forward", "depth": 0, "ms_per_step": 4.0, "share_of_step": 0.8},
+            {"stage": "forward/solve", "depth": 1, "ms_per_step": 3.0, "share_of_step": 0.6},
+            {"stage": "implicit", "depth": 0, "ms_per_step": 1.0, "share_of_step": 0.2},
+        ],
+        "traced_step_ms": 5.0,
+        "full_step_ms": 4.8,
+        "physics_steps_per_s": 3413333.0,
+    }
+
+
+def test_warp_stage_records_render_as_their_own_indented_table():
+    from scorpion_mjx.bench import report, warp_stages
+
+    rec = _warp_stage_record()
+    page = report.render_markdown([], None, [rec])
+    assert "## Where a MuJoCo Warp step spends its time" in page
+    assert "## Where an MJX step spends its time" not in page  # no JAX records given
+    assert "| &nbsp;&nbsp;&nbsp;&nbsp;solve | 3.000 (60%) |" in page
+    assert "3,413,333 physics steps/s" in page
+    text = warp_stages.format_record(rec)
+    assert text.index("forward") < text.index("solve") < text.index("implicit")
+    assert "rows per world 77.5" in text

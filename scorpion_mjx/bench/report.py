@@ -333,6 +333,17 @@ boundaries in the full step); the shares say where the time goes.
 """
 
 
+WARP_STAGES_INTRO = """\
+## Where a MuJoCo Warp step spends its time
+
+`python -m scorpion_mjx.bench.stages --impl warp --num-envs N --out docs/benchmarks/stages/<f>.json`
+(CUDA GPUs) reads the CUDA events MuJoCo Warp records around its own pipeline functions, in
+one captured step of a batch of walking scorpions: milliseconds per batched physics step
+(nested scopes indented, their time part of their parent's) and the share of the traced step.
+The full step is timed apart, without events.
+"""
+
+
 def render_markdown(
     records: list[dict[str, Any]],
     plot_rel: str | None = "images/bench_steps_per_s.png",
@@ -406,11 +417,18 @@ def render_markdown(
     )
     if unavailable:
         parts.append("## Not measured\n\n" + "\n".join(f"- {u}" for u in unavailable) + "\n")
-    if stage_records:
+    jax_stages = [r for r in stage_records or [] if r.get("engine") != "warp-stages"]
+    warp_stages = [r for r in stage_records or [] if r.get("engine") == "warp-stages"]
+    if jax_stages:
         from scorpion_mjx.bench import stages
 
         parts.append(STAGES_INTRO)
-        parts.append(stages.markdown(stage_records) + "\n")
+        parts.append(stages.markdown(jax_stages) + "\n")
+    if warp_stages:
+        from scorpion_mjx.bench import warp_stages as ws
+
+        parts.append(WARP_STAGES_INTRO)
+        parts.append(ws.markdown(warp_stages) + "\n")
     return "\n".join(parts).rstrip() + "\n"
 
 

@@ -194,3 +194,45 @@ def format_record(rec: dict[str, Any], max_depth: int = 3) -> str:
         f"({rec['physics_steps_per_s']:,.0f} physics steps/s)"
     )
     return "\n".join(lines)
+
+
+def markdown(records: list[dict[str, Any]], max_depth: int = 2) -> str:
+    """Warp scope profiles side by side as one markdown table (ms per batch step and share of
+    the traced step), scopes to ``max_depth`` in the first record's pipeline order."""
+    if not records:
+        return ""
+    heads, cells = [], []
+    order: list[str] = []
+    for r in records:
+        variant = ", ".join(f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items()))
+        m = r["model"]
+        heads.append(
+            f"{r['device']}, {r['num_envs']:,} worlds, {m['iterations']}/{m['ls_iterations']} it"
+            + (f" [{variant}]" if variant else "")
+        )
+        by_name = {s["stage"]: s for s in r["stages"] if s["depth"] <= max_depth}
+        order += [name for name in by_name if name not in order]
+        cells.append(by_name)
+    lines = ["| scope | " + " | ".join(heads) + " |", "|---|" + "---|" * len(records)]
+    for name in order:
+        depth = name.count("/")
+        label = "&nbsp;&nbsp;" * 2 * depth + name.rsplit("/", 1)[-1]
+        row = []
+        for by_name in cells:
+            s = by_name.get(name)
+            share = s and s.get("share_of_step")
+            row.append(
+                "-"
+                if s is None
+                else f"{s['ms_per_step']:.3f}" + (f" ({100 * share:.0f}%)" if share else "")
+            )
+        lines.append(f"| {label} | " + " | ".join(row) + " |")
+    lines.append(
+        "| **full step, untraced** | "
+        + " | ".join(
+            f"**{r['full_step_ms']:.3f}** ({r['physics_steps_per_s']:,.0f} physics steps/s)"
+            for r in records
+        )
+        + " |"
+    )
+    return "\n".join(lines)
