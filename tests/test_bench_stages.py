@@ -119,10 +119,7 @@ def test_warp_batch_steps_as_the_env_physics_does():
         mjw.step(m, d)
     wp.synchronize()
 
-    start = E.start_states(env, n, seed=3)
-    table = jnp.asarray(E.action_table(3))
-    after_one = jax.jit(jax.vmap(env.step))(start, table[0][jnp.arange(n) % table.shape[1]])
-    ps = after_one.pipeline_state
+    ps = E.walked_states(env, n, seed=3, control_steps=1).pipeline_state
     expected = jax.jit(jax.vmap(env.physics.step))(ps, ps.ctrl)
     np.testing.assert_allclose(d.qpos.numpy(), np.asarray(expected.qpos), atol=2e-4)
     np.testing.assert_allclose(d.qvel.numpy(), np.asarray(expected.qvel), atol=2e-2)

@@ -267,6 +267,20 @@ def start_states(env: Any, num_envs: int, seed: int) -> Any:
     return jax.jit(jax.vmap(env.reset))(keys)
 
 
+def walked_states(env: Any, num_envs: int, seed: int, control_steps: int) -> Any:
+    """:func:`start_states` walked ``control_steps`` env steps under the action stream (so feet
+    are on the floor and the loops are loaded): the batch the stage profiles time."""
+    import jax
+    import jax.numpy as jnp
+
+    state = start_states(env, num_envs, seed)
+    table = jnp.asarray(action_table(seed))
+    vstep = jax.jit(jax.vmap(env.step))
+    for t in range(control_steps):
+        state = vstep(state, actions_at(table, t, num_envs, jnp))
+    return state
+
+
 def control_table(env: Any, seed: int) -> np.ndarray:
     """The action table mapped to full actuator control vectors by ``env.controls``."""
     import jax

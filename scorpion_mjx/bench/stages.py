@@ -119,18 +119,11 @@ def profile_stages(
 ) -> dict[str, Any]:
     """Per-stage and full-step time of a batch of ``num_envs`` MJX physics steps."""
     import jax
-    import jax.numpy as jnp
     from mujoco import mjx
 
     env = E.make_bench_env("mjx", model_path, **(env_config or {}))
     mx = env.physics.model
-    state = E.start_states(env, num_envs, seed)
-    table = jnp.asarray(E.action_table(seed))
-    idx = jnp.arange(num_envs) % table.shape[1]
-    vstep = jax.jit(jax.vmap(env.step))
-    for t in range(warm_control_steps):
-        state = vstep(state, table[t % table.shape[0]][idx])
-    d = state.pipeline_state
+    d = E.walked_states(env, num_envs, seed, warm_control_steps).pipeline_state
     jax.block_until_ready(d)
 
     def repeated(fn: Callable[[Any, Any], Any]) -> Callable[[Any], Any]:
@@ -304,6 +297,9 @@ def main(argv: list[str] | None = None) -> int:
 
     gpu = jax.devices()[0].platform != "cpu"
     num_envs = args.num_envs or (16384 if gpu else 32)
+    common = dict(
+        seed=args.seed, min_time_s=args.min_time, model_path=args.model, env_config=env_config
+    )
     if args.impl == "warp":
         from scorpion_mjx.bench import warp_stages
 
@@ -311,27 +307,13 @@ def main(argv: list[str] | None = None) -> int:
         if why:
             ap.error(why)
         try:
-            rec = warp_stages.profile_warp_stages(
-                num_envs,
-                launches=args.repeats,
-                seed=args.seed,
-                min_time_s=args.min_time,
-                model_path=args.model,
-                env_config=env_config,
-            )
+            rec = warp_stages.profile_warp_stages(num_envs, launches=args.repeats, **common)
         except RuntimeError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
         text = warp_stages.format_record(rec)
     else:
-        rec = profile_stages(
-            num_envs,
-            repeats=args.repeats,
-            seed=args.seed,
-            min_time_s=args.min_time,
-            model_path=args.model,
-            env_config=env_config,
-        )
+        rec = profile_stages(num_envs, repeats=args.repeats, **common)
         text = format_record(rec)
     rec["note"] = args.note
     print(text)

@@ -57,16 +57,7 @@ def merge_traces(a: dict, b: dict) -> dict:
 def warm_states(env: Any, num_envs: int, seed: int, control_steps: int) -> dict[str, np.ndarray]:
     """qpos, qvel, ctrl (and act) of ``num_envs`` env starts walked ``control_steps`` steps
     under the benchmark's action stream, on MJX's Warp implementation (the env's own step)."""
-    import jax
-    import jax.numpy as jnp
-
-    state = E.start_states(env, num_envs, seed)
-    table = jnp.asarray(E.action_table(seed))
-    idx = jnp.arange(num_envs) % table.shape[1]
-    vstep = jax.jit(jax.vmap(env.step))
-    for t in range(control_steps):
-        state = vstep(state, table[t % table.shape[0]][idx])
-    d = state.pipeline_state
+    d = E.walked_states(env, num_envs, seed, control_steps).pipeline_state
     out = {k: np.asarray(getattr(d, k)) for k in ("qpos", "qvel", "ctrl", "act")}
     if not (np.isfinite(out["qpos"]).all() and np.isfinite(out["qvel"]).all()):
         raise RuntimeError("the warm-up rollout went non-finite; nothing to profile")
