@@ -399,3 +399,38 @@ def test_only_warp_cases_need_warp(monkeypatch):
     )
     assert "NVIDIA Warp" in E.unavailable("warp") and "NVIDIA Warp" in E.unavailable("ppo", "warp")
     assert E.unavailable("mjx", "warp") is None and E.unavailable("ppo", "mjx") is None
+
+
+def test_report_gives_each_gpu_host_its_own_cpu_section():
+    """Two GPU hosts with the same CPU model name but different CPUs (and a 2-core VM with the
+    same CPU line as one of them) get separate C MuJoCo sections, each titled by its GPU."""
+
+    def rec(device: str, platform: str, detail: str, cores: int, engine: str) -> dict:
+        return {
+            "engine": engine,
+            "device": device,
+            "platform": platform,
+            "num_envs": 16,
+            "cpu_detail": detail,
+            "cpu_count": cores,
+        }
+
+    xeon16, xeon2 = "Intel(R) Xeon(R) Processor (16 cores)", "Intel(R) Xeon(R) Processor (2 cores)"
+    records = [
+        rec("NVIDIA H100", "gpu", "model 143", 16, "warp"),
+        rec(xeon16, "cpu", "model 143", 16, "mujoco"),
+        rec("NVIDIA H200", "gpu", "model 207", 16, "warp"),
+        rec(xeon16, "cpu", "model 207", 16, "mujoco"),
+        rec(xeon2, "cpu", "model 207", 2, "mujoco"),
+    ]
+    groups = report.by_device(records)
+    assert sorted(groups) == sorted(
+        [
+            "NVIDIA H100",
+            "NVIDIA H200",
+            xeon2,
+            f"{xeon16}, host of the NVIDIA H100 runs",
+            f"{xeon16}, host of the NVIDIA H200 runs",
+        ]
+    )
+    assert groups[f"{xeon16}, host of the NVIDIA H100 runs"][0]["cpu_detail"] == "model 143"

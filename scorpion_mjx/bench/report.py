@@ -136,11 +136,28 @@ COLUMNS = (
 
 
 def by_device(records: Iterable[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """Records grouped by the device that ran them, one report section each.
+
+    CPU records (C MuJoCo, PyBullet) name only the CPU model and core count, which two GPU
+    hosts can share while being different machines; they are keyed by the host CPU's details
+    too and titled by the GPUs measured on that host, so the host of the H100 runs and the
+    host of the H200 runs get sections of their own."""
+    records = [r for r in records if r.get("num_envs", 0) > 0]  # drop "engine unavailable"
+
+    def host(rec: dict[str, Any]) -> tuple[str, Any]:
+        return str(rec.get("cpu_detail", "")), rec.get("cpu_count")
+
+    gpus_of_host: dict[tuple[str, Any], set[str]] = defaultdict(set)
+    for rec in records:
+        if rec.get("platform") == "gpu" and rec.get("cpu_detail"):
+            gpus_of_host[host(rec)].add(rec.get("device", "?"))
     groups: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for rec in records:
-        if rec.get("num_envs", 0) <= 0:
-            continue  # "engine unavailable" notes
-        groups[rec.get("device", "?")].append(rec)
+        key = rec.get("device", "?")
+        gpus = gpus_of_host.get(host(rec), set())
+        if rec.get("platform") != "gpu" and gpus:
+            key = f"{key}, host of the {' / '.join(sorted(gpus))} runs"
+        groups[key].append(rec)
     return dict(groups)
 
 
