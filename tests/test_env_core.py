@@ -300,6 +300,7 @@ def test_config_validation(model_path):
         {"solver_iterations": -1},
         {"warp_naconmax": 0},
         {"warp_worlds": 0},
+        {"substep_unroll": 0},
     ):
         with pytest.raises(ValueError, match=next(iter(bad))):
             EnvConfig(**bad)
@@ -501,3 +502,19 @@ def test_warp_capacities_bound_each_colliding_pair():
     assert warp_capacities(m) == (11, 44)
     m.opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     assert warp_capacities(m) == (11, 33)
+
+
+def test_unrolled_substep_scan_simulates_the_same_steps(model_path):
+    """``substep_unroll`` only changes how the substep loop is compiled, not what it computes:
+    one control step with the scan unrolled by 3 (5 iterations of 3 substeps) lands where the
+    plain loop does (MJX, float32; XLA may fuse the unrolled body differently)."""
+    loop = make_env("mjx", config=EnvConfig(), model_path=model_path).physics
+    unrolled = make_env("mjx", config=EnvConfig(substep_unroll=3), model_path=model_path).physics
+    assert (loop.unroll, unrolled.unroll) == (1, 3)
+    d0 = loop.init(loop._data0.qpos, loop._data0.qvel, loop._data0.ctrl)
+    ctrl = np.full(loop.mj_model.nu, 0.3, np.float32)
+    a = jax.jit(loop.step)(d0, ctrl)
+    b = jax.jit(unrolled.step)(d0, ctrl)
+    assert np.all(np.isfinite(np.asarray(a.qpos)))
+    np.testing.assert_allclose(np.asarray(b.qpos), np.asarray(a.qpos), atol=1e-5)
+    np.testing.assert_allclose(np.asarray(b.qvel), np.asarray(a.qvel), atol=1e-3)

@@ -453,7 +453,13 @@ def fmt_rate(x: Any) -> str:
 
 #: EnvConfig fields a benchmark may override (simulation settings, not the task or waypoint):
 #: integer knobs and named choices.
-ENV_CONFIG_INTS = ("solver_iterations", "ls_iterations", "warp_naconmax", "warp_njmax")
+ENV_CONFIG_INTS = (
+    "solver_iterations",
+    "ls_iterations",
+    "warp_naconmax",
+    "warp_njmax",
+    "substep_unroll",
+)
 ENV_CONFIG_CHOICES = {"integrator": E_INTEGRATORS, "jacobian": E_JACOBIANS}
 ENV_CONFIG_KEYS = ENV_CONFIG_INTS + tuple(ENV_CONFIG_CHOICES)
 

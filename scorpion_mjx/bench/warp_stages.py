@@ -111,12 +111,14 @@ def profile_warp_stages(
     rec: dict[str, Any] = E.base_record("warp-stages", "MuJoCo Warp step stages", num_envs)
     rec["device"], rec["platform"] = E.jax_device()
     rec["env_config"] = dict(env_config or {})
+    rec["model_path"] = str(model_path) if model_path else None
     rec["warp_sizes"] = sizes
     rec["model"] = {
         "nv": int(mj_model.nv),
         "neq": int(mj_model.neq),
         "iterations": int(mj_model.opt.iterations),
         "ls_iterations": int(mj_model.opt.ls_iterations),
+        "tolerance": float(mj_model.opt.tolerance),
         "is_sparse": bool(m.is_sparse),
     }
 
@@ -187,7 +189,7 @@ def format_record(rec: dict[str, Any], max_depth: int = 3) -> str:
     return "\n".join(lines)
 
 
-def markdown(records: list[dict[str, Any]], max_depth: int = 2) -> str:
+def markdown(records: list[dict[str, Any]], max_depth: int = 3) -> str:
     """Warp scope profiles side by side as one markdown table (ms per batch step and share of
     the traced step), scopes to ``max_depth`` in the first record's pipeline order."""
     if not records:
@@ -195,7 +197,10 @@ def markdown(records: list[dict[str, Any]], max_depth: int = 2) -> str:
     heads, cells = [], []
     order: list[str] = []
     for r in records:
-        variant = ", ".join(f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items()))
+        parts = [f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items())]
+        if r.get("model_path"):
+            parts.insert(0, f"model={r['model_path']}")
+        variant = ", ".join(parts)
         m = r["model"]
         heads.append(
             f"{r['device']}, {r['num_envs']:,} worlds, {m['iterations']}/{m['ls_iterations']} it"

@@ -43,6 +43,12 @@ class EnvConfig:
     warp_worlds: int = 1
     warp_naconmax: int | None = None
     warp_njmax: int | None = None
+    #: ``unroll`` of the substep ``lax.scan`` of the MJX backend (1 = a loop of ``substeps``
+    #: iterations; ``substeps`` = straight-line code). On a GPU every iteration of an XLA loop
+    #: waits for the host to read the loop condition, so a step whose host-side work (MuJoCo
+    #: Warp's FFI call) is large stalls the device once per substep; unrolling lets the host
+    #: run ahead. With the JAX implementation it multiplies the compiled program by the unroll.
+    substep_unroll: int = 1
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
     nthread: int | None = None
 
@@ -61,6 +67,8 @@ class EnvConfig:
             raise ValueError(f"EnvConfig.jacobian={self.jacobian!r}; expected one of {JACOBIANS}")
         if self.warp_worlds < 1:
             raise ValueError(f"EnvConfig.warp_worlds must be >= 1, got {self.warp_worlds}")
+        if self.substep_unroll < 1:
+            raise ValueError(f"EnvConfig.substep_unroll must be >= 1, got {self.substep_unroll}")
         for name in ("solver_iterations", "ls_iterations", "warp_naconmax", "warp_njmax"):
             value = getattr(self, name)
             if value is not None and int(value) < 1:

@@ -123,11 +123,15 @@ class MjxPhysics:
         naconmax: int | None = None,
         njmax: int | None = None,
         worlds: int = 1,
+        unroll: int = 1,
     ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
+        if unroll < 1:
+            raise ValueError(f"unroll must be >= 1, got {unroll}")
         self.mj_model = mj_model
         self.substeps = int(substeps)
+        self.unroll = min(int(unroll), self.substeps)
         self.impl = impl
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
@@ -164,7 +168,7 @@ class MjxPhysics:
         def body(carry: Any, _: Any) -> tuple[Any, None]:
             return mjx.step(self.model, carry), None
 
-        d, _ = jax.lax.scan(body, d, None, length=self.substeps)
+        d, _ = jax.lax.scan(body, d, None, length=self.substeps, unroll=self.unroll)
         return d
 
     @staticmethod

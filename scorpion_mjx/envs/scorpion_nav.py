@@ -169,6 +169,7 @@ class ScorpionNav(brax_base.Env):
                 naconmax=self.config.warp_naconmax,
                 njmax=self.config.warp_njmax,
                 worlds=self.config.warp_worlds,
+                unroll=self.config.substep_unroll,
             )
             self.mjx_model = self.physics.model
         else:
