@@ -518,3 +518,53 @@ def test_unrolled_substep_scan_simulates_the_same_steps(model_path):
     assert np.all(np.isfinite(np.asarray(a.qpos)))
     np.testing.assert_allclose(np.asarray(b.qpos), np.asarray(a.qpos), atol=1e-5)
     np.testing.assert_allclose(np.asarray(b.qvel), np.asarray(a.qvel), atol=1e-3)
+
+
+@needs_warp
+def test_fused_warp_substeps_match_one_call_per_substep(model_path, capfd):
+    """EnvConfig(substep_fusion=5) runs 5 MuJoCo Warp steps per MJX call (3 calls per control
+    step instead of 15) and simulates the same thing: batched env steps under different actions
+    agree to float32 rounding with one call per substep."""
+    n = 2
+    actions = jnp.array([[1.0, 0.5, 0.0], [-0.5, 1.0, 0.3]])
+    states = {}
+    for fusion in (1, 5):
+        cfg = EnvConfig(mjx_impl="warp", warp_worlds=n, substep_fusion=fusion)
+        env = make_env("mjx", config=cfg, model_path=model_path)
+        assert env.physics.fusion == fusion
+        s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(1), n))
+        step = jax.jit(jax.vmap(env.step))
+        for _ in range(3):
+            s = step(s, actions)
+        assert not np.any(np.asarray(s.metrics["invalid"]))
+        states[fusion] = s
+    a, b = states[1], states[5]
+    assert float(np.ptp(np.asarray(a.obs)[:, 0])) > 1e-4  # the two envs did differ
+    np.testing.assert_allclose(np.asarray(b.obs), np.asarray(a.obs), atol=1e-5)
+    np.testing.assert_allclose(
+        np.asarray(b.pipeline_state.qpos), np.asarray(a.pipeline_state.qpos), atol=1e-6
+    )
+    np.testing.assert_allclose(np.asarray(b.pipeline_state.time), np.asarray(a.pipeline_state.time))
+    assert "overflow" not in capfd.readouterr().out
+
+
+def test_substep_fusion_needs_warp_and_a_divisor(model_path):
+    with pytest.raises(ValueError, match="mjx_impl='warp'"):
+        EnvConfig(substep_fusion=3)
+    with pytest.raises(ValueError, match="substep_fusion"):
+        EnvConfig(mjx_impl="warp", substep_fusion=0)
+    from scorpion_mjx.envs.physics_mjx import MjxPhysics
+
+    m = make_env("mujoco", model_path=model_path).mj_model
+    with pytest.raises(ValueError, match="divide the 15 physics substeps"):
+        MjxPhysics(m, 15, impl="warp", fusion=4)
+    with pytest.raises(ValueError, match="needs impl='warp'"):
+        MjxPhysics(m, 15, impl="jax", fusion=3)
+
+
+def test_fused_step_rejects_a_bad_count():
+    from scorpion_mjx.envs.warp_substeps import fused_step
+
+    for bad in (0, -2, 1.5):
+        with pytest.raises(ValueError, match="positive int"):
+            fused_step(bad)

@@ -459,6 +459,7 @@ ENV_CONFIG_INTS = (
     "warp_naconmax",
     "warp_njmax",
     "substep_unroll",
+    "substep_fusion",
 )
 ENV_CONFIG_CHOICES = {"integrator": E_INTEGRATORS, "jacobian": E_JACOBIANS}
 ENV_CONFIG_KEYS = ENV_CONFIG_INTS + tuple(ENV_CONFIG_CHOICES)

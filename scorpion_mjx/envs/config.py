@@ -49,6 +49,11 @@ class EnvConfig:
     #: Warp's FFI call) is large stalls the device once per substep; unrolling lets the host
     #: run ahead. With the JAX implementation it multiplies the compiled program by the unroll.
     substep_unroll: int = 1
+    #: MuJoCo Warp physics steps per MJX call (``mjx_impl="warp"`` only; must divide the
+    #: substeps): ``envs.warp_substeps.fused_step`` runs them in one foreign-function call and
+    #: one captured CUDA graph instead of one call per step, for the fixed per-call cost
+    #: measured on an H100 (README, Benchmarks). 1 = MJX's own ``mjx.step``.
+    substep_fusion: int = 1
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
     nthread: int | None = None
 
@@ -69,6 +74,13 @@ class EnvConfig:
             raise ValueError(f"EnvConfig.warp_worlds must be >= 1, got {self.warp_worlds}")
         if self.substep_unroll < 1:
             raise ValueError(f"EnvConfig.substep_unroll must be >= 1, got {self.substep_unroll}")
+        if self.substep_fusion < 1:
+            raise ValueError(f"EnvConfig.substep_fusion must be >= 1, got {self.substep_fusion}")
+        if self.substep_fusion > 1 and self.mjx_impl != "warp":
+            raise ValueError(
+                f"EnvConfig.substep_fusion={self.substep_fusion} needs mjx_impl='warp' "
+                f"(got {self.mjx_impl!r}): it fuses MuJoCo Warp calls"
+            )
         for name in ("solver_iterations", "ls_iterations", "warp_naconmax", "warp_njmax"):
             value = getattr(self, name)
             if value is not None and int(value) < 1:

@@ -110,7 +110,9 @@ class MjxPhysics:
     ``impl="warp"`` runs MuJoCo Warp kernels through MJX (CUDA GPUs): its data has fixed
     contact and constraint buffers, ``naconmax`` contacts for the whole batch and ``njmax``
     rows per world (defaults: :func:`warp_capacities`, contacts times ``worlds``); the sizes
-    used are in ``warp_sizes``.
+    used are in ``warp_sizes``. ``fusion`` > 1 (Warp only) runs that many physics steps per
+    MJX call (:mod:`scorpion_mjx.envs.warp_substeps`); ``unroll`` unrolls the substep scan.
+    Neither changes what is simulated (tests compare them with the plain loop).
     """
 
     name = "mjx"
@@ -124,14 +126,28 @@ class MjxPhysics:
         njmax: int | None = None,
         worlds: int = 1,
         unroll: int = 1,
+        fusion: int = 1,
     ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         if unroll < 1:
             raise ValueError(f"unroll must be >= 1, got {unroll}")
+        if fusion < 1 or substeps % fusion:
+            raise ValueError(
+                f"substep fusion {fusion} must be >= 1 and divide the {substeps} physics substeps "
+                "of a control step (EnvConfig.substep_fusion)"
+            )
+        if fusion > 1 and impl != "warp":
+            raise ValueError(f"fusion={fusion} needs impl='warp', got {impl!r}")
         self.mj_model = mj_model
         self.substeps = int(substeps)
-        self.unroll = min(int(unroll), self.substeps)
+        self.fusion = int(fusion)
+        self.unroll = min(int(unroll), self.substeps // self.fusion)
+        self._step_fn: Any = mjx.step
+        if self.fusion > 1:
+            from scorpion_mjx.envs.warp_substeps import fused_step
+
+            self._step_fn = fused_step(self.fusion)
         self.impl = impl
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
@@ -165,10 +181,12 @@ class MjxPhysics:
         """``substeps`` physics steps with ``ctrl`` held."""
         d = d.replace(ctrl=jnp.asarray(ctrl, d.ctrl.dtype))
 
-        def body(carry: Any, _: Any) -> tuple[Any, None]:
-            return mjx.step(self.model, carry), None
+        step_fn = self._step_fn
 
-        d, _ = jax.lax.scan(body, d, None, length=self.substeps, unroll=self.unroll)
+        def body(carry: Any, _: Any) -> tuple[Any, None]:
+            return step_fn(self.model, carry), None
+
+        d, _ = jax.lax.scan(body, d, None, length=self.substeps // self.fusion, unroll=self.unroll)
         return d
 
     @staticmethod

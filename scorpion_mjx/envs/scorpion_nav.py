@@ -170,6 +170,7 @@ class ScorpionNav(brax_base.Env):
                 njmax=self.config.warp_njmax,
                 worlds=self.config.warp_worlds,
                 unroll=self.config.substep_unroll,
+                fusion=self.config.substep_fusion,
             )
             self.mjx_model = self.physics.model
         else:
