@@ -434,3 +434,22 @@ def test_report_gives_each_gpu_host_its_own_cpu_section():
         ]
     )
     assert groups[f"{xeon16}, host of the NVIDIA H100 runs"][0]["cpu_detail"] == "model 143"
+
+
+def test_warp_only_overrides_are_left_out_of_other_engines():
+    """One run can time a Warp variant beside C MuJoCo: the C MuJoCo case runs (and is
+    labelled) without the Warp-only key, keeping the others."""
+    rec = E.run_case(
+        {
+            "engine": "mujoco",
+            "num_envs": 2,
+            "control_steps": 1,
+            "threads": 1,
+            "min_time_s": 0.0,
+            "env_config": {"substep_fusion": 15, "ls_iterations": 3},
+        }
+    )
+    assert rec["status"] == "ok", rec.get("message")
+    assert rec["env_config"] == {"ls_iterations": 3}
+    assert "substep_fusion" not in rec["label"]
+    assert set(E.WARP_ONLY_ENV_CONFIG) >= {"substep_fusion", "warp_naconmax", "warp_njmax"}

@@ -630,16 +630,28 @@ def unavailable(engine: str, ppo_backend: str | None = None) -> str | None:
     return None
 
 
+#: ``EnvConfig`` fields that only MuJoCo Warp reads: a case of another engine runs without them
+#: (and its record and label do not name them).
+WARP_ONLY_ENV_CONFIG: tuple[str, ...] = ("warp_naconmax", "warp_njmax", "substep_fusion")
+
+
 def run_case(case: dict[str, Any]) -> dict[str, Any]:
     """Run one case (a dict: engine, num_envs, control_steps, seed, min_time_s, threads,
     model_path, ppo_*); never raises: failures come back as records with a status."""
     engine = case["engine"]
     n = int(case["num_envs"])
+    env_config = dict(case.get("env_config") or {})
+    runs_warp = engine in ("warp", "warp-raw") or (
+        engine == "ppo" and case.get("ppo_backend") == "warp"
+    )
+    dropped = sorted(k for k in env_config if k in WARP_ONLY_ENV_CONFIG) if not runs_warp else []
+    for key in dropped:  # so that one run can time Warp variants beside C MuJoCo and MJX-JAX
+        log(f"  [{engine}] --env-config {key}={env_config.pop(key)} concerns MuJoCo Warp only")
     common = dict(
         seed=int(case.get("seed", 0)),
         min_time_s=float(case.get("min_time_s", 2.0)),
         model_path=case.get("model_path"),
-        env_config=dict(case.get("env_config") or {}),
+        env_config=env_config,
     )
     try:
         why = unavailable(engine, case.get("ppo_backend"))
