@@ -317,7 +317,10 @@ MuJoCo Warp compiles its kernels on first use (over a minute on a fresh machine,
 
 Simulation variants (`--env-config ls_iterations=8`, `solver_iterations=2`,
 `integrator=euler`, `jacobian=sparse`; `--model other/scene.xml`) are stored in each record
-and named in its label, so a run per variant compares in one table.
+and named in its label, so a run per variant compares in one table. How a step is called,
+not what it simulates: `substep_unroll=15` (the substep scan unrolled) and, on MuJoCo Warp,
+`substep_fusion=15` (15 Warp steps per MJX call; Warp-only keys are left out of the other
+engines' cases of the same run).
 """
 
 
