@@ -44,10 +44,11 @@ class EnvConfig:
     warp_naconmax: int | None = None
     warp_njmax: int | None = None
     #: ``unroll`` of the substep ``lax.scan`` of the MJX backend (1 = a loop of ``substeps``
-    #: iterations; ``substeps`` = straight-line code). On a GPU every iteration of an XLA loop
-    #: waits for the host to read the loop condition, so a step whose host-side work (MuJoCo
-    #: Warp's FFI call) is large stalls the device once per substep; unrolling lets the host
-    #: run ahead. With the JAX implementation it multiplies the compiled program by the unroll.
+    #: iterations; ``substeps`` = straight-line code). Where an XLA loop on a GPU has the host
+    #: read its condition back at every iteration, a step with much host-side work (MuJoCo
+    #: Warp's foreign-function call) leaves the device idle once per substep; unrolled, the
+    #: host can run ahead. Untimed on a GPU so far (README, Benchmarks). With the JAX
+    #: implementation it multiplies the compiled program (and compile time) by the unroll.
     substep_unroll: int = 1
     #: MuJoCo Warp physics steps per MJX call (``mjx_impl="warp"`` only; must divide the
     #: substeps): ``envs.warp_substeps.fused_step`` runs them in one foreign-function call and

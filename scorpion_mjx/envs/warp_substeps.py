@@ -1,12 +1,13 @@
 """Several MuJoCo Warp physics steps in one MJX call.
 
 Through MJX, every ``mjx.step`` on the Warp implementation is one XLA foreign-function call:
-JAX hands MuJoCo Warp all of the model's and the data's buffers (about 500 arrays), Warp looks
-up (or captures) the CUDA graph of one step for those addresses and launches it. On one H100
-that costs about 0.8 ms per call whatever the batch (the Warp env step's time per physics
-step fits 0.81 ms + 0.30 us x num_envs, while Warp's own captured step has no such term;
-``docs/benchmarks.md``), 14 % of a step at 16,384 envs. The env's control step is 15 such
-calls.
+JAX hands MuJoCo Warp every array of the model and the data, Warp looks up (or captures) the
+CUDA graph of one step for those addresses and launches it. On one H100 the Warp env step's
+time per physics step fits 0.81 ms + 0.30 us x num_envs (4,096 to 65,536 envs), while Warp's
+own captured step has no such fixed term (``docs/benchmarks.md``): about 0.8 ms per call
+whatever the batch, 14 % of a step at 16,384 envs. The env's control step is 15 such calls.
+Fusing them is untimed on a GPU so far; on the CPU it gives the same states as one call per
+step (``tests/test_env_core.py``).
 
 :func:`fused_step` builds ``step_n(m, d)``: the same foreign-function call as MJX's own
 ``mujoco.mjx.warp.forward.step``, with the same arguments and outputs, whose Warp side runs
