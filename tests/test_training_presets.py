@@ -182,3 +182,14 @@ def test_training_on_warp_sizes_the_contact_buffer_for_the_batch():
     assert env.config.warp_worlds == max(4, cfg.num_eval_envs)
     cfg = dataclasses.replace(cfg, env_config={"mjx_impl": "warp", "warp_worlds": 3})
     assert make_training_env(cfg, TaskConfig()).config.warp_worlds == 3
+
+
+def test_validate_checks_the_env_config_before_a_run_starts():
+    cfg = dataclasses.replace(get_preset("fast"), env_config={"substep_fusion": 3})
+    with pytest.raises(ValueError, match="env_config: .*substep_fusion=3 needs mjx_impl='warp'"):
+        cfg.validate()
+    with pytest.raises(ValueError, match="env_config: unknown EnvConfig keys"):
+        dataclasses.replace(get_preset("fast"), env_config={"substeps": 3}).validate()
+    dataclasses.replace(
+        get_preset("fast"), env_config={"mjx_impl": "warp", "substep_fusion": 3}
+    ).validate()

@@ -194,6 +194,14 @@ class TrainConfig:
                     f"batch_size={self.batch_size} must divide by the {device_count} "
                     "local devices (each takes batch_size/devices per minibatch)"
                 )
+        if self.env == "scorpion" and self.env_config:
+            # the env would reject it only once the run has started; say so up front
+            from scorpion_mjx.envs.config import EnvConfig
+
+            try:
+                EnvConfig.from_dict(self.env_config)
+            except (TypeError, ValueError) as exc:
+                errs.append(f"env_config: {exc}")
         if self.activation not in ("tanh", "relu", "swish", "silu", "elu"):
             errs.append(f"activation={self.activation!r} not supported for export")
         if not self.policy_hidden_sizes or not self.value_hidden_sizes:
