@@ -312,6 +312,15 @@ def _timed_loop(call: Any, min_time_s: float, warm_s: float, max_calls: int = 10
 # ----------------------------------------------------------------------------------------
 # JAX engines: mjx, mjx-raw, warp, warp-raw, mujoco-env
 # ----------------------------------------------------------------------------------------
+def variant_tags(env_config: dict[str, Any] | None, model_path: str | None = None) -> str:
+    """``"model=PATH, key=value, ..."`` naming a run's non-default model and simulation
+    overrides ("" for none): the one spelling of a variant in labels and report headers."""
+    tags = [f"{k}={v}" for k, v in sorted((env_config or {}).items())]
+    if model_path:
+        tags.insert(0, f"model={model_path}")
+    return ", ".join(tags)
+
+
 def _note_env_config(
     rec: dict[str, Any], env_config: dict[str, Any] | None, model_path: str | None = None
 ) -> None:
@@ -319,11 +328,9 @@ def _note_env_config(
     variants stay apart in one report."""
     rec["env_config"] = dict(env_config or {})
     rec["model_path"] = str(model_path) if model_path else None
-    tags = [f"{k}={v}" for k, v in sorted((env_config or {}).items())]
-    if model_path:
-        tags.insert(0, f"model={model_path}")
+    tags = variant_tags(env_config, model_path)
     if tags:
-        rec["label"] += " [" + ", ".join(tags) + "]"
+        rec["label"] += f" [{tags}]"
 
 
 def run_jax_rollout(

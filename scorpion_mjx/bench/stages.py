@@ -144,6 +144,7 @@ def profile_stages(
     rec: dict[str, Any] = E.base_record("mjx-stages", "MJX step stages", num_envs)
     rec["device"], rec["platform"] = E.jax_device()
     rec["env_config"] = dict(env_config or {})
+    rec["model_path"] = str(model_path) if model_path else None
     rec["repeats"] = repeats
     m = env.mj_model
     rec["model"] = {
@@ -224,7 +225,7 @@ def markdown(records: list[dict[str, Any]]) -> str:
         return ""
     heads = []
     for r in records:
-        variant = ", ".join(f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items()))
+        variant = E.variant_tags(r.get("env_config"), r.get("model_path"))
         m = r["model"]
         heads.append(
             f"{r['device']}, {r['num_envs']:,} envs, depth {m['tree_depth']}, "

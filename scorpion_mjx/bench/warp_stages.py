@@ -197,10 +197,7 @@ def markdown(records: list[dict[str, Any]], max_depth: int = 3) -> str:
     heads, cells = [], []
     order: list[str] = []
     for r in records:
-        parts = [f"{k}={v}" for k, v in sorted((r.get("env_config") or {}).items())]
-        if r.get("model_path"):
-            parts.insert(0, f"model={r['model_path']}")
-        variant = ", ".join(parts)
+        variant = E.variant_tags(r.get("env_config"), r.get("model_path"))
         m = r["model"]
         heads.append(
             f"{r['device']}, {r['num_envs']:,} worlds, {m['iterations']}/{m['ls_iterations']} it"
