@@ -10,3 +10,17 @@ needs_warp = pytest.mark.skipif(
     importlib.util.find_spec("warp") is None,
     reason="MuJoCo Warp needs NVIDIA Warp (pip install '.[warp]')",
 )
+
+
+def warp_overflow_warnings(printed: str) -> list[str]:
+    """The lines of captured output where MuJoCo Warp reports a buffer overflow.
+
+    Warp prints those at run time ("nconmax overflow ...", "... please increase naconmax ...").
+    Its kernel-load log ("Module ..._check_overflow... load on device 'cpu'", mujoco-mjx 4.1)
+    also names overflow checks, so those lines are left out.
+    """
+    return [
+        line
+        for line in printed.splitlines()
+        if "overflow" in line.lower() and not line.lstrip().startswith("Module ")
+    ]

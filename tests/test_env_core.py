@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 import pytest
 from brax.envs.wrappers import training as brax_training
-from markers import needs_warp
+from markers import needs_warp, warp_overflow_warnings
 
 from scorpion_mjx import task
 from scorpion_mjx.envs import EnvConfig, ScorpionNav, State, default_model_path, make_env
@@ -475,7 +475,7 @@ def test_warp_impl_steps_like_jax_impl(model_path, capfd):
             assert env.physics.warp_sizes["naconmax"] == 19 * n
     np.testing.assert_allclose(obs["warp"], obs["jax"], atol=0.02)
     # the buffers held every contact: Warp prints a warning when it has to skip some
-    assert "overflow" not in capfd.readouterr().out
+    assert not warp_overflow_warnings(capfd.readouterr().out)
 
 
 def test_warp_capacities_bound_each_colliding_pair():
@@ -521,6 +521,19 @@ def test_unrolled_substep_scan_simulates_the_same_steps(model_path):
 
 
 @needs_warp
+def test_warp_overflow_is_seen_in_the_printed_output(model_path, capfd):
+    """The overflow checks above can fail: a contact buffer too small for the batch makes
+    MuJoCo Warp print an overflow warning, and ``warp_overflow_warnings`` finds it."""
+    n = 2
+    cfg = EnvConfig(mjx_impl="warp", warp_worlds=n, warp_naconmax=2)
+    env = make_env("mjx", config=cfg, model_path=model_path)
+    s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(1), n))
+    s = jax.jit(jax.vmap(env.step))(s, jnp.zeros((n, env.action_size)))
+    jax.block_until_ready(s.obs)
+    assert any("naconmax" in line for line in warp_overflow_warnings(capfd.readouterr().out))
+
+
+@needs_warp
 def test_fused_warp_substeps_match_one_call_per_substep(model_path, capfd):
     """EnvConfig(substep_fusion=5) runs 5 MuJoCo Warp steps per MJX call (3 calls per control
     step instead of 15) and simulates the same thing: batched env steps under different actions
@@ -545,7 +558,7 @@ def test_fused_warp_substeps_match_one_call_per_substep(model_path, capfd):
         np.asarray(b.pipeline_state.qpos), np.asarray(a.pipeline_state.qpos), atol=1e-6
     )
     np.testing.assert_allclose(np.asarray(b.pipeline_state.time), np.asarray(a.pipeline_state.time))
-    assert "overflow" not in capfd.readouterr().out
+    assert not warp_overflow_warnings(capfd.readouterr().out)
 
 
 def test_substep_fusion_needs_warp_and_a_divisor(model_path):

@@ -13,7 +13,7 @@ step (``tests/test_env_core.py``).
 ``mujoco.mjx.warp.forward.step``, with the same arguments and outputs, whose Warp side runs
 ``mujoco_warp.step`` ``n`` times, so one call (one captured graph) advances ``n`` physics steps.
 It is made from MJX's generated binding itself (``_step_shim`` / ``_step_jax_impl`` of
-``mujoco.mjx.warp.forward``, mujoco-mjx 3.17): the two functions are re-bound with ``n``
+``mujoco.mjx.warp.forward``; mujoco-mjx 3.17 and 4.1): the two functions are re-bound with ``n``
 steps in place of one, nothing of them is copied by hand, so the buffers, their layout and
 the batching rule stay MJX's. Where an MJX version lays its binding out differently,
 :func:`fused_step` raises a clear error instead of guessing.
@@ -89,7 +89,8 @@ def fused_step(n: int) -> Callable[[Any, Any], Any]:
             raise RuntimeError(
                 "this mujoco-mjx's Warp binding is not laid out as scorpion_mjx expects "
                 "(mujoco.mjx.warp.forward._step_shim calling mjwarp.step, wrapped by "
-                "_step_jax_impl; mujoco-mjx 3.17): run with EnvConfig(substep_fusion=1)"
+                "_step_jax_impl, as in mujoco-mjx 3.17 to 4.1): "
+                "run with EnvConfig(substep_fusion=1)"
             )
         inner_n = _rebind(inner, f"_step{n}_shim", mjwarp=_RepeatedStep(mjwarp, n))
         shim_n = ffi.format_args_for_warp(inner_n)
