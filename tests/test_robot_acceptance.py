@@ -6,7 +6,9 @@ also prints them (``python -m scorpion_mjx.robot.acceptance --mjx``).
 
 from __future__ import annotations
 
+import json
 import math
+import os
 
 import mujoco
 import numpy as np
@@ -134,3 +136,18 @@ def test_loop_gap_on_mujoco_warp():
     assert out["warp_finite"]
     assert out["warp_max_loop_gap_mm"] < 1.0
     assert out["warp_walk_dx_cm"] > 12.0
+
+
+def test_cli_prints_only_json_while_a_library_logs_to_stdout(monkeypatch, capfd):
+    """Warp logs to stdout from Python and from native code; the CLI's stdout stays JSON."""
+
+    def noisy_measure_all(scene, mjx=False, warp=False):
+        print("Warp 1.20.1 initialized:")
+        os.write(1, b"Module _check_overflow load on device 'cpu'\n")
+        return {"max_loop_gap_mm": 0.5, "asked": [scene, mjx, warp]}
+
+    monkeypatch.setattr(A, "measure_all", noisy_measure_all)
+    assert A.main(["--json", "--warp"]) == 0
+    out, err = capfd.readouterr()
+    assert json.loads(out) == {"max_loop_gap_mm": 0.5, "asked": [None, False, True]}
+    assert "Warp 1.20.1 initialized" in err and "_check_overflow" in err

@@ -12,9 +12,13 @@ Each ``measure_*`` function runs one experiment and returns plain numbers; the t
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import math
+import os
+import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import mujoco
@@ -321,6 +325,25 @@ def measure_all(scene: Path | str | None = None, mjx: bool = False, warp: bool =
     return out
 
 
+@contextlib.contextmanager
+def _stdout_to_stderr() -> Iterator[None]:
+    """Send everything written to stdout meanwhile to stderr, at the file-descriptor level.
+
+    NVIDIA Warp logs its start-up and every kernel module it loads to stdout (Python prints and
+    native printf alike), which would corrupt the JSON this tool prints there.
+    """
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        with contextlib.redirect_stdout(sys.stderr):
+            yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Print the robot's physics acceptance figures.")
     ap.add_argument("--scene", default=None, help="scene MJCF (default: models/mjcf/scene.xml)")
@@ -330,9 +353,14 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also measure it on MJX's MuJoCo Warp implementation (needs the [warp] extra)",
     )
-    ap.add_argument("--json", action="store_true", help="print JSON only")
+    ap.add_argument(
+        "--json",
+        action="store_true",
+        help="print JSON only (the default; other output, e.g. Warp's log, goes to stderr)",
+    )
     args = ap.parse_args(argv)
-    res = measure_all(args.scene, mjx=args.mjx, warp=args.warp)
+    with _stdout_to_stderr():
+        res = measure_all(args.scene, mjx=args.mjx, warp=args.warp)
     print(json.dumps(res, indent=2, default=float))
     return 0
 
