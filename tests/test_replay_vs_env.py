@@ -8,7 +8,7 @@ Why the engines are compared step by step, re-synced every control step, instead
 free trajectory: the scene's Newton solver stops after ``iterations="4"`` (a speed choice, see
 DESIGN.md). Where it stops unconverged, the result is not a smooth function of its inputs: on
 MuJoCo 4.1.0, float32 rounding of the state (1.5e-7) together with that of the controls
-(9e-8) moved qvel by 0.12 rad/s within one substep (step 7 of the free run this file used to
+(9e-8) changed qvel by up to 0.12 within one substep (step 7 of the free run this file used to
 make, which agreed to 6e-8 for the seven steps before it). Even with both engines in float64
 and both starting the solver cold, the observations that differed by 3e-13 at step 19 differed
 by 9e-5 at step 24.
