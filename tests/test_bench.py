@@ -453,3 +453,53 @@ def test_warp_only_overrides_are_left_out_of_other_engines():
     assert rec["env_config"] == {"ls_iterations": 3}
     assert "substep_fusion" not in rec["label"]
     assert set(E.WARP_ONLY_ENV_CONFIG) >= {"substep_fusion", "warp_naconmax", "warp_njmax"}
+
+
+def test_report_names_versions_that_differ_on_one_device():
+    """Runs on one machine before and after a MuJoCo release keep apart in the tables: the
+    labels name the version that differs, and the section lists both."""
+
+    def rec(mujoco: str, mjx: str, rate: float, label: str | None = None) -> dict:
+        r = {
+            "engine": "mujoco",
+            "device": "cpu (2 cores)",
+            "platform": "cpu",
+            "num_envs": 32,
+            "status": "ok",
+            "physics_steps_per_s": rate,
+            "env_steps_per_s": rate / 15,
+            "versions": {"jax": "0.10.2", "mujoco": mujoco, "mujoco-mjx": mjx},
+        }
+        return dict(r, label=label) if label else r
+
+    old, new = rec("4.0.1", "3.17.0", 30e3), rec("4.1.0", "4.1.0", 20e3)
+    variant = rec("4.1.0", "4.1.0", 10e3, label="C MuJoCo [ls_iterations=8]")
+    labelled = report.label_versions([old, new, variant])
+    labels = [report._label(r) for r in labelled]
+    assert labels == [
+        "mujoco [mujoco 4.0.1]",
+        "mujoco [mujoco 4.1.0]",
+        "C MuJoCo [ls_iterations=8] [mujoco 4.1.0]",
+    ]
+    assert len(report.summary_rows(labelled)) == 3  # without the tags the two would share a row
+    assert len(report.summary_rows([old, new])) == 1
+    assert "mujoco 4.0.1 / 4.1.0, mujoco-mjx 3.17.0 / 4.1.0" in report._versions(labelled)
+    assert "label" not in old  # the records themselves are left as they were
+    # one version everywhere: labels unchanged
+    same = report.label_versions([new, rec("4.1.0", "4.1.0", 5e3)])
+    assert [report._label(r) for r in same] == ["mujoco", "mujoco"]
+
+
+def test_committed_benchmarks_page_is_fresh(tmp_path):
+    """docs/benchmarks.md is generated from docs/benchmarks/*.json; regenerate it with
+    ``python -m scorpion_mjx.bench.report`` after adding or changing a record."""
+    import glob
+
+    if not report.DOCS_PAGE.exists():
+        pytest.skip("no committed docs/benchmarks.md (not a source checkout)")
+    docs = tmp_path / "docs" / "benchmarks.md"
+    png = tmp_path / "docs" / "images" / "bench_steps_per_s.png"
+    report.render_docs(sorted(glob.glob(report.RESULTS_GLOB)), docs, png)
+    assert docs.read_text() == report.DOCS_PAGE.read_text(), (
+        "docs/benchmarks.md is stale: run python -m scorpion_mjx.bench.report"
+    )

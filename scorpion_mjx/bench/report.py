@@ -324,10 +324,46 @@ engines' cases of the same run).
 """
 
 
+VERSION_KEYS = ("jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "pybullet", "warp-lang", "python")
+#: Packages whose version decides what a case simulates or how fast: where a device's records
+#: differ in one, each record's label names its version, so two releases never share a row.
+LABELLED_VERSION_KEYS = ("jax", "mujoco", "mujoco-mjx", "warp-lang")
+
+
+def _distinct_versions(recs: list[dict[str, Any]], key: str) -> list[str]:
+    found = {str((r.get("versions") or {}).get(key)) for r in recs}
+    return sorted(found - {"None", ""})
+
+
 def _versions(recs: list[dict[str, Any]]) -> str:
-    vs = recs[0].get("versions") or {}
-    keys = ("jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "pybullet", "warp-lang", "python")
-    return ", ".join(f"{k} {vs[k]}" for k in keys if vs.get(k))
+    """Every version of each package among a device's records ("mujoco 4.0.1 / 4.1.0")."""
+    out = []
+    for k in VERSION_KEYS:
+        found = _distinct_versions(recs, k)
+        if found:
+            out.append(f"{k} {' / '.join(found)}")
+    return ", ".join(out)
+
+
+def label_versions(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Copies of the records whose labels name the versions that differ within a device.
+
+    A package update between two runs on one machine (mujoco 4.0.1 -> 4.1.0, say) would
+    otherwise merge the two releases' figures under one label in the tables and the plot.
+    """
+    out = [r for r in records if r.get("num_envs", 0) <= 0]  # "engine unavailable" notes
+    for recs in by_device(records).values():
+        varying = [k for k in LABELLED_VERSION_KEYS if len(_distinct_versions(recs, k)) > 1]
+        if "mujoco" in varying and "mujoco-mjx" in varying:
+            varying.remove("mujoco-mjx")  # released together; one of them names the pair
+        for r in recs:
+            vs = r.get("versions") or {}
+            tags = [f"{k} {vs[k]}" for k in varying if vs.get(k)]
+            if tags:
+                base = r.get("label") or r.get("engine", "?")
+                r = dict(r, label=f"{base} [{', '.join(tags)}]")
+            out.append(r)
+    return out
 
 
 def summary_rows(recs: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -458,7 +494,7 @@ def render_docs(
     plot_path: str | os.PathLike = PLOT_PATH,
     stages_glob: str = STAGES_GLOB,
 ) -> tuple[Path, Path | None]:
-    records = load(paths)
+    records = label_versions(load(paths))
     stage_records = [json.loads(Path(p).read_text()) for p in sorted(glob.glob(stages_glob))]
     docs_path, plot_path = Path(docs_path), Path(plot_path)
     png = plot(records, plot_path)
