@@ -98,3 +98,46 @@ def test_controls_match_at_the_papers_scales():
         clean, _ = task.sanitize_action(jnp.asarray(a), jnp)
         rep._apply_controls(a)
         np.testing.assert_allclose(np.asarray(env.controls(clean)), rep.data.ctrl, atol=1e-6)
+
+
+X64_LOCKSTEP = """
+import jax
+jax.config.update("jax_enable_x64", True)
+import jax.numpy as jnp, numpy as np
+from scorpion_mjx import envs
+from scorpion_mjx.replay import ReplayEnv
+model = {model!r}
+env = envs.make_env(backend="mujoco", model_path=model)
+rep = ReplayEnv(model)
+st = jax.jit(env.reset_to)(jnp.asarray((30.0, -20.0)), jnp.asarray(0.4), jnp.asarray((10.0, 5.0)))
+rep.reset(start_xy_cm=(30.0, -20.0), yaw=0.4, target_cm=(10.0, 5.0))
+step = jax.jit(env.step)
+worst = 0.0
+for a in np.random.default_rng(0).uniform(-1, 1, (5, 3)):
+    rep.data.qpos[:] = np.asarray(st.pipeline_state.qpos)
+    rep.data.qvel[:] = np.asarray(st.pipeline_state.qvel)
+    rep.data.qacc_warmstart[:] = 0.0
+    st = step(st, jnp.asarray(a))
+    obs, reward, _, _ = rep.step(a)
+    worst = max(worst, float(np.abs(np.asarray(st.obs) - obs).max()))
+print(st.obs.dtype, st.pipeline_state.physics.dtype, worst)
+"""
+
+
+def test_x64_env_keeps_float64_and_matches_the_replay():
+    """With x64 enabled globally the C MuJoCo env keeps its state in float64 end to end (the
+    callback's result included), so it agrees with the float64 replay to 1e-12."""
+    pytest.importorskip("scorpion_mjx.envs", reason="scorpion_mjx.envs needs brax/jax")
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, "-c", X64_LOCKSTEP.format(model=str(MODEL))],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    obs_dtype, state_dtype, worst = out.stdout.split()[-3:]
+    assert (obs_dtype, state_dtype) == ("float64", "float64")
+    assert float(worst) < 1e-12  # 2.2e-16 measured (mujoco 4.1.0, 2-core VM)

@@ -16,7 +16,10 @@ Notes:
 - ``mujoco.rollout`` stops advancing an env once MuJoCo raises a warning; with auto-reset
   disabled (the env does that) a diverging state shows up as NaN and ends the episode.
 - The state is kept in JAX's default float dtype (float32 unless x64 is enabled); the
-  callback computes in float64.
+  callback computes in float64. Enable x64 globally (``jax.config.update("jax_enable_x64",
+  True)``): under the ``jax.enable_x64()`` context manager alone (JAX 0.10) the callback's
+  thread does not see the setting, JAX casts its float64 result to float32, and the step
+  fails with "Incorrect output dtype".
 """
 
 from __future__ import annotations
