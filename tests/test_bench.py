@@ -493,13 +493,11 @@ def test_report_names_versions_that_differ_on_one_device():
 def test_committed_benchmarks_page_is_fresh(tmp_path):
     """docs/benchmarks.md is generated from docs/benchmarks/*.json; regenerate it with
     ``python -m scorpion_mjx.bench.report`` after adding or changing a record."""
-    import glob
-
     if not report.DOCS_PAGE.exists():
         pytest.skip("no committed docs/benchmarks.md (not a source checkout)")
     docs = tmp_path / "docs" / "benchmarks.md"
     png = tmp_path / "docs" / "images" / "bench_steps_per_s.png"
-    report.render_docs(sorted(glob.glob(report.RESULTS_GLOB)), docs, png)
+    assert report.main(["--docs", str(docs), "--plot", str(png)]) == 0
     assert docs.read_text() == report.DOCS_PAGE.read_text(), (
         "docs/benchmarks.md is stale: run python -m scorpion_mjx.bench.report"
     )

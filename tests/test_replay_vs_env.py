@@ -37,6 +37,14 @@ MODEL = scene_path() if scene_path().exists() else STANDIN
 EXACT_SCALES = task.TaskConfig(motor_speed_scale=3.5, tail_scale=0.375, tail_offset=-0.125)
 
 
+def resync_replay(rep: ReplayEnv, pipeline_state) -> None:
+    """Let the replay continue from the env's state, with the solver started cold as
+    ``mujoco.rollout`` starts it on every control step."""
+    rep.data.qpos[:] = np.asarray(pipeline_state.qpos, np.float64)
+    rep.data.qvel[:] = np.asarray(pipeline_state.qvel, np.float64)
+    rep.data.qacc_warmstart[:] = 0.0
+
+
 def _grid_actions(n: int, seed: int = 0) -> np.ndarray:
     rng = np.random.default_rng(seed)
     a = np.clip(rng.normal(0.3, 0.5, (n, 3)), -1.0, 1.0)
@@ -65,11 +73,7 @@ def test_replay_matches_env_mujoco_backend(engines):
     np.testing.assert_allclose(np.asarray(st.obs), obs, atol=1e-5)
 
     for i, a in enumerate(_grid_actions(30)):
-        # The replay continues from the env's (float32) state, with the solver started cold as
-        # mujoco.rollout starts it on every control step.
-        rep.data.qpos[:] = np.asarray(st.pipeline_state.qpos, np.float64)
-        rep.data.qvel[:] = np.asarray(st.pipeline_state.qvel, np.float64)
-        rep.data.qacc_warmstart[:] = 0.0
+        resync_replay(rep, st.pipeline_state)  # the env's state is float32
         st = step(st, jnp.asarray(a))
         obs, reward, terminated, _ = rep.step(a)
         np.testing.assert_array_equal(np.asarray(st.pipeline_state.ctrl), rep.data.ctrl)
@@ -103,9 +107,12 @@ def test_controls_match_at_the_papers_scales():
 X64_LOCKSTEP = """
 import jax
 jax.config.update("jax_enable_x64", True)
+import sys
 import jax.numpy as jnp, numpy as np
 from scorpion_mjx import envs
 from scorpion_mjx.replay import ReplayEnv
+sys.path.insert(0, {tests!r})
+from test_replay_vs_env import resync_replay
 model = {model!r}
 env = envs.make_env(backend="mujoco", model_path=model)
 rep = ReplayEnv(model)
@@ -114,9 +121,7 @@ rep.reset(start_xy_cm=(30.0, -20.0), yaw=0.4, target_cm=(10.0, 5.0))
 step = jax.jit(env.step)
 worst = 0.0
 for a in np.random.default_rng(0).uniform(-1, 1, (5, 3)):
-    rep.data.qpos[:] = np.asarray(st.pipeline_state.qpos)
-    rep.data.qvel[:] = np.asarray(st.pipeline_state.qvel)
-    rep.data.qacc_warmstart[:] = 0.0
+    resync_replay(rep, st.pipeline_state)
     st = step(st, jnp.asarray(a))
     obs, reward, _, _ = rep.step(a)
     worst = max(worst, float(np.abs(np.asarray(st.obs) - obs).max()))
@@ -132,7 +137,11 @@ def test_x64_env_keeps_float64_and_matches_the_replay():
     import sys
 
     out = subprocess.run(
-        [sys.executable, "-c", X64_LOCKSTEP.format(model=str(MODEL))],
+        [
+            sys.executable,
+            "-c",
+            X64_LOCKSTEP.format(model=str(MODEL), tests=str(Path(__file__).parent)),
+        ],
         capture_output=True,
         text=True,
         timeout=300,

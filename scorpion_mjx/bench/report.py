@@ -331,8 +331,7 @@ LABELLED_VERSION_KEYS = ("jax", "mujoco", "mujoco-mjx", "warp-lang")
 
 
 def _distinct_versions(recs: list[dict[str, Any]], key: str) -> list[str]:
-    found = {str((r.get("versions") or {}).get(key)) for r in recs}
-    return sorted(found - {"None", ""})
+    return sorted({str(v) for r in recs if (v := (r.get("versions") or {}).get(key))})
 
 
 def _versions(recs: list[dict[str, Any]]) -> str:
@@ -533,7 +532,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(records)} records in {len(files)} files, {bad} problems")
         return 1 if bad else 0
     if args.table:
-        print(format_table(records))
+        print(format_table(label_versions(records)))
     docs, png = render_docs(files, args.docs, args.plot)
     print(f"wrote {docs}" + (f" and {png}" if png else ""))
     return 0
