@@ -15,6 +15,7 @@ import sys
 
 import numpy as np
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx.bench import __main__ as cli
 from scorpion_mjx.bench import engines as E
@@ -501,3 +502,16 @@ def test_committed_benchmarks_page_is_fresh(tmp_path):
     assert docs.read_text() == report.DOCS_PAGE.read_text(), (
         "docs/benchmarks.md is stale: run python -m scorpion_mjx.bench.report"
     )
+
+
+@needs_warp
+def test_warp_case_never_times_its_warm_up_call():
+    """MuJoCo Warp's first call loads Warp's modules and captures the CUDA graph (5.0 s on a
+    fresh H200: a rate of 982k physics steps/s against 3.68M later), so unlike an XLA engine's
+    long warm-up it is never the measurement: the rate comes from later calls."""
+    rec = quick_case("warp", env_config={"substep_fusion": 15})
+    assert rec["status"] == "ok", rec.get("error")
+    assert rec["substep_fusion"] == 15
+    assert rec["timed_calls"] >= 1
+    assert rec["run_s"] != rec["warmup_s"]
+    assert rec["nan_count"] == 0

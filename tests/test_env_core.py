@@ -536,29 +536,77 @@ def test_warp_overflow_is_seen_in_the_printed_output(model_path, capfd):
 @needs_warp
 def test_fused_warp_substeps_match_one_call_per_substep(model_path, capfd):
     """EnvConfig(substep_fusion=5) runs 5 MuJoCo Warp steps per MJX call (3 calls per control
-    step instead of 15) and simulates the same thing: batched env steps under different actions
-    agree to float32 rounding with one call per substep."""
+    step instead of 15), the default all 15 in one call, and both simulate the same thing as one
+    call per substep: batched env steps under different actions agree to float32 rounding.
+
+    On a GPU MuJoCo Warp is not bit-reproducible (its kernels accumulate with atomics): two runs
+    of one call per substep parted by 2.1e-6 in qpos after 3 control steps on an H200, where
+    fusion parted from them by 1.3e-6 to 2.3e-6. So the tolerance is the plain loop's own
+    run-to-run spread (0 on the CPU, where the check is 1e-6) times 4, plus 1e-6; a wrong
+    number of steps or a lost control moves qpos by orders of magnitude more.
+    """
     n = 2
     actions = jnp.array([[1.0, 0.5, 0.0], [-0.5, 1.0, 0.3]])
+    # The plain loop twice (separate envs, as measured on the H200): its own run-to-run spread.
+    runs = {"plain": (1, 1), "plain again": (1, 1), "fused 5": (5, 5), "default": (None, 15)}
     states = {}
-    for fusion in (1, 5):
+    for name, (fusion, used) in runs.items():
         cfg = EnvConfig(mjx_impl="warp", warp_worlds=n, substep_fusion=fusion)
         env = make_env("mjx", config=cfg, model_path=model_path)
-        assert env.physics.fusion == fusion
+        assert env.physics.fusion == used
         s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(1), n))
         step = jax.jit(jax.vmap(env.step))
         for _ in range(3):
             s = step(s, actions)
         assert not np.any(np.asarray(s.metrics["invalid"]))
-        states[fusion] = s
-    a, b = states[1], states[5]
+        states[name] = s
+    a = states["plain"]
     assert float(np.ptp(np.asarray(a.obs)[:, 0])) > 1e-4  # the two envs did differ
-    np.testing.assert_allclose(np.asarray(b.obs), np.asarray(a.obs), atol=1e-5)
-    np.testing.assert_allclose(
-        np.asarray(b.pipeline_state.qpos), np.asarray(a.pipeline_state.qpos), atol=1e-6
-    )
-    np.testing.assert_allclose(np.asarray(b.pipeline_state.time), np.asarray(a.pipeline_state.time))
+
+    def qpos(st: State) -> np.ndarray:
+        return np.asarray(st.pipeline_state.qpos)
+
+    def obs(st: State) -> np.ndarray:
+        return np.asarray(st.obs)
+
+    again = states["plain again"]
+    tol_qpos = 1e-6 + 4 * float(np.max(np.abs(qpos(again) - qpos(a))))
+    tol_obs = 1e-5 + 4 * float(np.max(np.abs(obs(again) - obs(a))))
+    for name in ("fused 5", "default"):
+        b = states[name]
+        np.testing.assert_allclose(obs(b), obs(a), rtol=0, atol=tol_obs, err_msg=name)
+        np.testing.assert_allclose(qpos(b), qpos(a), rtol=0, atol=tol_qpos, err_msg=name)
+        np.testing.assert_allclose(
+            np.asarray(b.pipeline_state.time), np.asarray(a.pipeline_state.time)
+        )
     assert not warp_overflow_warnings(capfd.readouterr().out)
+
+
+def test_default_substep_fusion_is_one_call_per_substep_on_jax(model_path):
+    env = make_env("mjx", model_path=model_path)
+    assert env.config.substep_fusion is None
+    assert env.physics.fusion == 1
+
+
+@needs_warp
+def test_default_substep_fusion_falls_back_where_the_binding_cannot_be_fused(
+    model_path, monkeypatch
+):
+    """A mujoco-mjx whose Warp binding ``fused_step`` cannot re-bind: the default warns and runs
+    one call per substep; a fusion the user named still fails with the binding's error."""
+    from scorpion_mjx.envs import warp_substeps
+    from scorpion_mjx.envs.physics_mjx import MjxPhysics
+
+    def unfusable(n: int):
+        raise RuntimeError("this mujoco-mjx's Warp binding is not laid out as expected")
+
+    monkeypatch.setattr(warp_substeps, "fused_step", unfusable)
+    m = make_env("mujoco", model_path=model_path).mj_model
+    with pytest.warns(UserWarning, match="falling back to one MJX call per physics substep"):
+        phys = MjxPhysics(m, 15, impl="warp", unroll=15)
+    assert (phys.fusion, phys.unroll) == (1, 15)
+    with pytest.raises(RuntimeError, match="not laid out"):
+        MjxPhysics(m, 15, impl="warp", fusion=15)
 
 
 def test_substep_fusion_needs_warp_and_a_divisor(model_path):

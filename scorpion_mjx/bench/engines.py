@@ -375,6 +375,7 @@ def run_jax_rollout(
     env = make_bench_env(backend, model_path, **cfg)
     if impl == "warp":
         rec["warp_sizes"] = env.physics.warp_sizes
+        rec["substep_fusion"] = env.physics.fusion  # the value used (the default resolves)
     rec["substeps"] = env.substeps
     rec["control_steps"] = control_steps
     state = start_states(env, num_envs, seed)
@@ -429,8 +430,11 @@ def run_jax_rollout(
     call()
     rec["warmup_s"] = time.perf_counter() - t
     log(f"  warm-up call ({control_steps} control steps) {rec['warmup_s']:.2f}s")
-    if rec["warmup_s"] >= min_time_s:
-        calls, seconds = 1, rec["warmup_s"]  # already a long, compile-free measurement
+    # A long warm-up of an XLA engine is a compile-free measurement (compiled ahead above). Not
+    # on MuJoCo Warp: its first call also loads Warp's modules and captures the CUDA graph (on
+    # a fresh H200 it took 5.0 s, a rate of 982k physics steps/s against 3.68M in later calls).
+    if rec["warmup_s"] >= min_time_s and impl != "warp":
+        calls, seconds = 1, rec["warmup_s"]
     else:
         holder["invalid"] = 0.0
         calls, seconds = _timed_loop(call, min_time_s, rec["warmup_s"])

@@ -319,8 +319,11 @@ Simulation variants (`--env-config ls_iterations=8`, `solver_iterations=2`,
 `integrator=euler`, `jacobian=sparse`; `--model other/scene.xml`) are stored in each record
 and named in its label, so a run per variant compares in one table. How a step is called,
 not what it simulates: `substep_unroll=15` (the substep scan unrolled) and, on MuJoCo Warp,
-`substep_fusion=15` (15 Warp steps per MJX call; Warp-only keys are left out of the other
-engines' cases of the same run).
+`substep_fusion=N` (N Warp steps per MJX call; the default is all 15, `substep_fusion=1` is
+MJX's own step; Warp-only keys are left out of the other engines' cases of the same run).
+A Warp case never counts its first call, which loads Warp's modules and captures the CUDA
+graph; an XLA case is compiled ahead, so a first call longer than `--min-time` is its
+measurement.
 """
 
 

@@ -53,8 +53,10 @@ class EnvConfig:
     #: MuJoCo Warp physics steps per MJX call (``mjx_impl="warp"`` only; must divide the
     #: substeps): ``envs.warp_substeps.fused_step`` runs them in one foreign-function call and
     #: one captured CUDA graph instead of one call per step, for the fixed per-call cost
-    #: measured on an H100 (README, Benchmarks). 1 = MJX's own ``mjx.step``.
-    substep_fusion: int = 1
+    #: measured on an H100 (README, Benchmarks). 1 = MJX's own ``mjx.step``. None (default) =
+    #: all substeps of a control step in one call on Warp (falling back, with a warning, to
+    #: 1 where the installed mujoco-mjx's binding cannot be fused) and 1 on JAX.
+    substep_fusion: int | None = None
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
     nthread: int | None = None
 
@@ -75,9 +77,9 @@ class EnvConfig:
             raise ValueError(f"EnvConfig.warp_worlds must be >= 1, got {self.warp_worlds}")
         if self.substep_unroll < 1:
             raise ValueError(f"EnvConfig.substep_unroll must be >= 1, got {self.substep_unroll}")
-        if self.substep_fusion < 1:
+        if self.substep_fusion is not None and self.substep_fusion < 1:
             raise ValueError(f"EnvConfig.substep_fusion must be >= 1, got {self.substep_fusion}")
-        if self.substep_fusion > 1 and self.mjx_impl != "warp":
+        if self.substep_fusion is not None and self.substep_fusion > 1 and self.mjx_impl != "warp":
             raise ValueError(
                 f"EnvConfig.substep_fusion={self.substep_fusion} needs mjx_impl='warp' "
                 f"(got {self.mjx_impl!r}): it fuses MuJoCo Warp calls"

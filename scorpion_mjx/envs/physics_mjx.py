@@ -8,6 +8,7 @@ with the control held; batching is left to ``jax.vmap`` (Brax's ``VmapWrapper``)
 from __future__ import annotations
 
 import copy
+import warnings
 from typing import Any
 
 import jax
@@ -111,7 +112,9 @@ class MjxPhysics:
     contact and constraint buffers, ``naconmax`` contacts for the whole batch and ``njmax``
     rows per world (defaults: :func:`warp_capacities`, contacts times ``worlds``); the sizes
     used are in ``warp_sizes``. ``fusion`` > 1 (Warp only) runs that many physics steps per
-    MJX call (:mod:`scorpion_mjx.envs.warp_substeps`); ``unroll`` unrolls the substep scan.
+    MJX call (:mod:`scorpion_mjx.envs.warp_substeps`); None = all ``substeps`` per call on
+    Warp (1 where the binding cannot be fused, with a warning), 1 on JAX; the value used is
+    ``self.fusion``. ``unroll`` unrolls the substep scan.
     Neither changes what is simulated (tests compare them with the plain loop).
     """
 
@@ -126,12 +129,15 @@ class MjxPhysics:
         njmax: int | None = None,
         worlds: int = 1,
         unroll: int = 1,
-        fusion: int = 1,
+        fusion: int | None = None,
     ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         if unroll < 1:
             raise ValueError(f"unroll must be >= 1, got {unroll}")
+        defaulted = fusion is None
+        if fusion is None:
+            fusion = int(substeps) if impl == "warp" else 1
         if fusion < 1 or substeps % fusion:
             raise ValueError(
                 f"substep fusion {fusion} must be >= 1 and divide the {substeps} physics substeps "
@@ -147,7 +153,16 @@ class MjxPhysics:
         if self.fusion > 1:
             from scorpion_mjx.envs.warp_substeps import fused_step
 
-            self._step_fn = fused_step(self.fusion)
+            try:
+                self._step_fn = fused_step(self.fusion)
+            except RuntimeError as err:
+                if not defaulted:
+                    raise
+                warnings.warn(
+                    f"{err}; falling back to one MJX call per physics substep", stacklevel=2
+                )
+                self.fusion = 1
+                self.unroll = min(int(unroll), self.substeps)
         self.impl = impl
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":

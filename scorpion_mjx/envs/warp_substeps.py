@@ -5,9 +5,12 @@ JAX hands MuJoCo Warp every array of the model and the data, Warp looks up (or c
 CUDA graph of one step for those addresses and launches it. On one H100 the Warp env step's
 time per physics step fits 0.81 ms + 0.30 us x num_envs (4,096 to 65,536 envs), while Warp's
 own captured step has no such fixed term (``docs/benchmarks.md``): about 0.8 ms per call
-whatever the batch, 14 % of a step at 16,384 envs. The env's control step is 15 such calls.
-Fusing them is untimed on a GPU so far; on the CPU it gives the same states as one call per
-step (``tests/test_env_core.py``).
+whatever the batch, 14 % of a step at 16,384 envs (mujoco-mjx 3.17). The env's control step is
+15 such calls. Fused into one, on one H200 with mujoco-mjx 4.1, the env step ran 3.68M physics
+steps/s at 16,384 envs against 3.58M with one call per step (+2.7 %), so it is the default on
+Warp (``EnvConfig.substep_fusion``). It simulates the same thing: the same states as one call
+per step to 1e-6 on the CPU, and within MuJoCo Warp's own run-to-run spread on a GPU
+(``tests/test_env_core.py``).
 
 :func:`fused_step` builds ``step_n(m, d)``: the same foreign-function call as MJX's own
 ``mujoco.mjx.warp.forward.step``, with the same arguments and outputs, whose Warp side runs
