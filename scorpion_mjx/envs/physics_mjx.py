@@ -145,24 +145,23 @@ class MjxPhysics:
             )
         if fusion > 1 and impl != "warp":
             raise ValueError(f"fusion={fusion} needs impl='warp', got {impl!r}")
-        self.mj_model = mj_model
-        self.substeps = int(substeps)
-        self.fusion = int(fusion)
-        self.unroll = min(int(unroll), self.substeps // self.fusion)
         self._step_fn: Any = mjx.step
-        if self.fusion > 1:
+        if fusion > 1:
             from scorpion_mjx.envs.warp_substeps import fused_step
 
             try:
-                self._step_fn = fused_step(self.fusion)
+                self._step_fn = fused_step(int(fusion))
             except RuntimeError as err:
                 if not defaulted:
                     raise
                 warnings.warn(
                     f"{err}; falling back to one MJX call per physics substep", stacklevel=2
                 )
-                self.fusion = 1
-                self.unroll = min(int(unroll), self.substeps)
+                fusion = 1
+        self.mj_model = mj_model
+        self.substeps = int(substeps)
+        self.fusion = int(fusion)
+        self.unroll = min(int(unroll), self.substeps // self.fusion)
         self.impl = impl
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
