@@ -437,6 +437,18 @@ def test_report_gives_each_gpu_host_its_own_cpu_section():
     assert groups[f"{xeon16}, host of the NVIDIA H100 runs"][0]["cpu_detail"] == "model 143"
 
 
+def test_report_names_every_host_cpu_a_gpu_section_ran_beside():
+    """One GPU kind is lent on several hosts: its section names each host CPU, not the first."""
+    records = [
+        {"engine": "warp", "device": "NVIDIA H100", "platform": "gpu", "num_envs": 16,
+         "cpu_model": "Xeon", "cpu_count": 16, "cpu_detail": detail, "substeps": 15,
+         "physics_steps_per_s": 1.0e6, "env_steps_per_s": 1.0e6 / 15, "status": "ok"}
+        for detail in ("family 6 model 143", "family 6 model 207")
+    ]  # fmt: skip
+    text = report.render_markdown(records, plot_rel=None)
+    assert "family 6 model 143 / family 6 model 207" in text
+
+
 def test_warp_only_overrides_are_left_out_of_other_engines():
     """One run can time a Warp variant beside C MuJoCo: the C MuJoCo case runs (and is
     labelled) without the Warp-only key, keeping the others."""

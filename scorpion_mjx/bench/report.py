@@ -419,11 +419,13 @@ def render_markdown(
         hosts = sorted({str(r.get("host", "")) for r in recs})
         cpu = recs[0].get("cpu_model")
         ncpu = recs[0].get("cpu_count")
+        # A GPU kind is lent on more than one host; name every host CPU its records ran beside.
+        details = " / ".join(sorted({str(r["cpu_detail"]) for r in recs if r.get("cpu_detail")}))
         parts.append(f"## {device}\n")
         facts = [
             f"- measured {', '.join(dates)} on host {', '.join(hosts)}"
             + (f" (host CPU: {cpu}, {ncpu} cores" if cpu else "")
-            + (f"; {recs[0]['cpu_detail']})" if recs[0].get("cpu_detail") else ")" if cpu else ""),
+            + (f"; {details})" if details else ")" if cpu else ""),
             f"- versions: {_versions(recs)}",
             f"- files: {', '.join(sorted({str(r.get('source', '?')) for r in recs}))}",
         ]
