@@ -192,37 +192,62 @@ def markdown_table(records: list[dict[str, Any]]) -> str:
 # plot
 # ----------------------------------------------------------------------------------------
 def plot(records: list[dict[str, Any]], path: str | os.PathLike) -> Path | None:
-    """Physics steps/s vs num_envs (log-log), one line per engine variant and device."""
+    """Physics steps/s vs num_envs (log-log): one panel per report section (device or GPU
+    host), one line per engine variant, all panels on one shared y scale.
+
+    One panel each keeps a legend readable however many runs docs/benchmarks/ collects (a
+    single axes with fifty lines repeats its colours and outgrows any legend), and the shared
+    scale keeps panels comparable: a GPU panel sits an order of magnitude above its host's C
+    MuJoCo panel."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    series: dict[tuple[str, str], list[tuple[int, float]]] = defaultdict(list)
-    for r in records:
-        if r.get("status") == "ok" and (r.get("physics_steps_per_s") or 0) > 0:
-            series[(_label(r), _short_device(r.get("device", "?")))].append(
-                (int(r["num_envs"]), float(r["physics_steps_per_s"]))
-            )
-    if not series:
+    panels: list[tuple[str, dict[str, list[tuple[int, float]]]]] = []
+    for device, recs in by_device(records).items():
+        series: dict[str, list[tuple[int, float]]] = defaultdict(list)
+        for r in recs:
+            if r.get("status") == "ok" and (r.get("physics_steps_per_s") or 0) > 0:
+                series[_label(r)].append((int(r["num_envs"]), float(r["physics_steps_per_s"])))
+        if series:
+            panels.append((_short_device(device), dict(series)))
+    if not panels:
         return None
-    fig, ax = plt.subplots(figsize=(12, 5.5))
-    devices = sorted({d for _, d in series})
+    heights = [max(2.4, 0.15 * len(series) + 0.8) for _, series in panels]
+    fig, axes = plt.subplots(
+        len(panels),
+        1,
+        figsize=(13, sum(heights) + 0.6),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
+        gridspec_kw={"height_ratios": heights},
+    )
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     styles = ["-", "--", ":", "-."]
-    for (label, dev), pts in sorted(series.items()):
-        pts = sorted(pts)
-        xs, ys = zip(*pts, strict=True)
-        ls = styles[devices.index(dev) % len(styles)]
-        marker = "*" if label.startswith("Brax PPO") else "o"
-        ax.plot(xs, ys, ls, marker=marker, label=f"{label} [{dev}]", ms=5 if marker == "o" else 9)
-    ax.set_xscale("log", base=2)
-    ax.set_yscale("log")
-    ax.set_xlabel("parallel envs (num_envs)")
-    ax.set_ylabel("physics steps / s")
-    ax.set_title("Scorpion (45 dof, 20 loop closures): physics throughput")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    return save_figure(fig, path, dpi=110)
+    for ax, (title, series) in zip(axes[:, 0], panels, strict=True):
+        for i, (label, pts) in enumerate(sorted(series.items())):
+            xs, ys = zip(*sorted(pts), strict=True)
+            marker = "*" if label.startswith("Brax PPO") else "o"
+            ax.plot(
+                xs,
+                ys,
+                styles[(i // len(colours)) % len(styles)],
+                color=colours[i % len(colours)],
+                marker=marker,
+                ms=5 if marker == "o" else 9,
+                label=label,
+            )
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_ylabel("physics steps / s")
+        ax.set_title(title, fontsize=9, loc="left")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    axes[-1, 0].set_xlabel("parallel envs (num_envs)")
+    fig.suptitle("Scorpion (45 dof, 20 loop closures): physics throughput")
+    return save_figure(fig, path, dpi=100)
 
 
 def _short_device(device: str) -> str:
