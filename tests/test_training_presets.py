@@ -193,3 +193,17 @@ def test_validate_checks_the_env_config_before_a_run_starts():
     dataclasses.replace(
         get_preset("fast"), env_config={"mjx_impl": "warp", "substep_fusion": 3}
     ).validate()
+
+
+def test_the_log_names_the_mjx_implementation_a_run_steps():
+    """Runs on MJX-JAX and on MuJoCo Warp share a preset; the devices line tells them apart."""
+    from scorpion_mjx.training.runner import describe_physics
+
+    smoke = get_preset("smoke")
+    assert describe_physics(smoke.replace(backend="mjx")) == "env=scorpion backend=mjx mjx_impl=jax"
+    warp = smoke.replace(backend="mjx", env_config={"mjx_impl": "warp"})
+    assert describe_physics(warp).endswith("mjx_impl=warp")
+    assert describe_physics(smoke) == "env=scorpion backend=mujoco"
+    assert describe_physics(smoke.replace(env="pointmass", backend="mjx")) == (
+        "env=pointmass backend=mjx"
+    )

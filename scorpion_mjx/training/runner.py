@@ -230,6 +230,19 @@ def device_info() -> dict[str, Any]:
     }
 
 
+def describe_physics(cfg: TrainConfig) -> str:
+    """The env and physics a run steps, as its log's devices line states them.
+
+    On the MJX backend the implementation (JAX or MuJoCo Warp) is named too: it is what a log
+    reader compares runs by, and it lives in ``env_config`` where the preset name hides it."""
+    text = f"env={cfg.env} backend={cfg.backend}"
+    if cfg.env == "scorpion" and cfg.backend == "mjx":
+        from scorpion_mjx.envs.config import EnvConfig
+
+        text += f" mjx_impl={EnvConfig.from_dict(cfg.env_config or {}).mjx_impl}"
+    return text
+
+
 def steps_layout(cfg: TrainConfig) -> dict[str, int]:
     """Env steps per update and per eval interval as Brax will run them, and the total."""
     per_update = cfg.env_steps_per_update()
@@ -384,7 +397,7 @@ def run_training(
     log(f"run dir: {run_dir}")
     log(
         f"devices: {n_dev} x {dev['platform']} ({', '.join(sorted(set(dev['devices'])))}); "
-        f"env={cfg.env} backend={cfg.backend}"
+        + describe_physics(cfg)
     )
     log(
         f"layout: {cfg.num_envs} envs, unroll {cfg.unroll_length}, batch {cfg.batch_size} x "
