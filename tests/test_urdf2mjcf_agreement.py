@@ -61,8 +61,9 @@ def names(m, obj, n):
 def random_q(m: mujoco.MjModel, rng) -> dict[str, float]:
     out = {}
     for j in range(m.njnt):
-        t = m.jnt_type[j]
-        if t not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+        # ints: MuJoCo 4.1's enum == numpy.int32 is False, so `in (enum, ...)` matched nothing
+        t = int(m.jnt_type[j])
+        if t not in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
             continue
         if m.jnt_limited[j]:
             lo, hi = m.jnt_range[j]

@@ -124,9 +124,19 @@ def mjcf_facts(model_path: str | Path | None = None) -> dict[str, Any]:
             )
         )
     hinges = {}
+    # Compare as ints: MuJoCo 4.1's ``mjtJoint`` is a pybind11 enum whose ``==`` against a
+    # ``numpy.int32`` (what ``m.jnt_type[j]`` is) is False, so ``jnt_type[j] in (enum, ...)``
+    # matched nothing and left this map (and so every leg joint in ``reset``) empty.
+    one_dof = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
     for j in range(m.njnt):
-        if m.jnt_type[j] in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+        if int(m.jnt_type[j]) in one_dof:
             hinges[mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j)] = int(m.jnt_qposadr[j])
+    free = sum(int(t) == int(mujoco.mjtJoint.mjJNT_FREE) for t in m.jnt_type)
+    if 7 * free + len(hinges) != m.nq:
+        raise ValueError(
+            f"{model_path or scene_path()}: the PyBullet copy maps one free joint and 1-DoF "
+            f"joints only; {m.nq - 7 * free - len(hinges)} qpos entries are of other joints"
+        )
     floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
     friction = float(m.geom_friction[floor, 0]) if floor >= 0 else 1.0
     return {
@@ -210,6 +220,12 @@ class BulletScorpion:
             )  # fmt: skip
             p.changeConstraint(c, maxForce=loop_max_force, physicsClientId=cid)
             self.loops.append((lp.name, a, b, pa, pb))
+        missing = sorted(set(self.facts["hinge_qposadr"]) - set(self.joint_index))
+        missing += sorted({a.joint for a in self.facts["actuators"]} - set(self.joint_index))
+        if missing:
+            raise ValueError(
+                f"{self.urdf}: MJCF joints not in the URDF as PyBullet loads it: {missing}"
+            )
         self.actuators = [(self.joint_index[a.joint], a) for a in self.facts["actuators"]]
 
     def _inertial_frame(self, li: int) -> tuple[np.ndarray, np.ndarray]:
@@ -229,9 +245,9 @@ class BulletScorpion:
         p.resetBasePositionAndOrientation(self.robot, pos, orn, physicsClientId=cid)
         p.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
         for name, adr in self.facts["hinge_qposadr"].items():
-            j = self.joint_index.get(name)
-            if j is not None:
-                p.resetJointState(self.robot, j, float(q[adr]), 0.0, physicsClientId=cid)
+            p.resetJointState(
+                self.robot, self.joint_index[name], float(q[adr]), 0.0, physicsClientId=cid
+            )
 
     def apply(self, ctrl: np.ndarray) -> None:
         """Actuator controls (MJCF actuator order) as PyBullet joint motors."""
