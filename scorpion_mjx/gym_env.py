@@ -45,6 +45,8 @@ class ScorpionNavEnv(gym.Env):
 
     ``reset(seed=..., options=...)``: options may hold ``start_xy_cm``, ``yaw`` and
     ``target_cm`` (default: a random start from the task's distribution, target at the origin).
+    ``scenario`` (a ``scorpion_mjx.scenarios.Scenario`` or its name) changes the world as in
+    ``ReplayEnv``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -56,10 +58,11 @@ class ScorpionNavEnv(gym.Env):
         render_mode: str | None = None,
         width: int = 480,
         height: int = 360,
+        scenario: Any = None,
     ) -> None:
         if isinstance(task_config, dict):
             task_config = task.TaskConfig.from_dict(task_config)
-        self.sim = ReplayEnv(model_path, task_config)
+        self.sim = ReplayEnv(model_path, task_config, scenario=scenario)
         self.cfg = self.sim.cfg
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.cfg.control_dt)))
         low, high = _observation_bounds(self.cfg)

@@ -8,6 +8,12 @@ the evaluation protocols (``scorpion_mjx.evaluation``) and the Gymnasium wrapper
 
 Reset keeps the model's ``home`` keyframe (its leg joints close the four-bar loops) and moves
 only the base: x, y from the start pose and a level body turned by the start yaw.
+
+``scenario`` (a :class:`scorpion_mjx.scenarios.Scenario` or its name, e.g. ``"friction"``)
+changes the world as the scenario module defines it: the model (its terrain variant and field
+edits), the fields that depend on the start (set at every reset), and the control and sensing
+path (latency, dead band, noise, ...). Distances, rewards and ``info`` report the true pose;
+only the observation goes through the scenario's sensing.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from scorpion_mjx import task
+from scorpion_mjx import scenarios, task
 from scorpion_mjx.paths import scene_path
 
 HOME_KEYFRAME = "home"
@@ -55,12 +61,15 @@ class ReplayEnv:
         self,
         model_path: str | os.PathLike | None = None,
         task_config: task.TaskConfig | None = None,
+        scenario: scenarios.Scenario | str | None = None,
+        noise_seed: int = 0,
     ) -> None:
         self.model_path = Path(model_path) if model_path is not None else scene_path()
         if not self.model_path.exists():
             raise FileNotFoundError(f"model file not found: {self.model_path}")
         self.cfg = task_config if task_config is not None else task.TaskConfig()
-        self.model = mujoco.MjModel.from_xml_path(str(self.model_path))
+        self.scenario = scenarios.get(scenario)
+        self.model = scenarios.load_mj_model(self.model_path, self.scenario)
         # C MuJoCo silently resets the data to qpos0 on a diverging acceleration; MJX does not.
         # Disable that so divergence shows up as NaN and ends the episode in both engines.
         self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
@@ -104,6 +113,15 @@ class ReplayEnv:
             task.yaw_to_quat(np.float64(-home_yaw), np), self.home_base_quat
         )
 
+        self.robot = scenarios.RobotIndex.of(self.model)
+        self.signals = scenarios.SignalPath(self.scenario, self.robot, self.cfg.observation_size)
+        self.neutral_ctrl = np.asarray(
+            task.action_to_controls(np.zeros(self.cfg.action_size), self.cfg, np), np.float64
+        )
+        self.noise_seed = int(noise_seed)
+        self._carry = self.signals.init(self.neutral_ctrl, np)
+        self._noise_rng = np.random.default_rng(self.noise_seed)
+
         self.target_cm = np.zeros(2)
         self.steps = 0
         self.terminated = False
@@ -138,10 +156,13 @@ class ReplayEnv:
         return float(self.data.time)
 
     def observation(self) -> np.ndarray:
-        return np.asarray(
-            task.observation(self.base_pos_m, self.base_quat, self.target_cm, self.cfg, np),
-            dtype=np.float64,
-        )
+        """The policy's observation: the task's, through the scenario's sensing (if any)."""
+        pos, quat = self.signals.pose(self.base_pos_m, self.base_quat, self.data.time, np)
+        obs = np.asarray(task.observation(pos, quat, self.target_cm, self.cfg, np), np.float64)
+        if self.signals.noise_size:
+            normals = self._noise_rng.standard_normal(self.signals.noise_size)
+            obs = self.signals.observation(obs, normals, np)
+        return obs
 
     def distance_cm(self) -> float:
         return float(task.distance_cm(self.base_pos_m, self.target_cm, np))
@@ -188,17 +209,40 @@ class ReplayEnv:
         )
         self.data.qvel[:] = 0.0
         self.set_target(target_cm)
-        self._apply_controls(np.zeros(self.cfg.action_size))
+        start = scenarios.EpisodeStart(
+            yaw=float(yaw), xy_cm=np.asarray(start_xy_cm, float), target_cm=self.target_cm.copy()
+        )
+        scenarios.apply_episode_to_mj_model(self.model, self.scenario, start, self.robot)
+        self._carry = self.signals.init(self.neutral_ctrl, np)
+        if self.signals.noise_size:
+            self._noise_rng = self._noise_generator(seed, start)
+        self._set_ctrl(self.neutral_ctrl)
         mujoco.mj_forward(self.model, self.data)
         self.steps = 0
         self.terminated = False
         return self.observation()
 
-    def _apply_controls(self, action: np.ndarray) -> None:
-        ctrl = task.action_to_controls(np.asarray(action, dtype=np.float64), self.cfg, np)
-        self.data.ctrl[self.policy_ctrl_ids] = ctrl
+    def _noise_generator(self, seed: Any, start: scenarios.EpisodeStart) -> np.random.Generator:
+        """Observation noise of a run: from ``seed`` if given, else from ``noise_seed`` and the
+        start itself, so a run's noise does not depend on which runs this env made before."""
+        if isinstance(seed, np.random.Generator):
+            return np.random.default_rng(seed.integers(2**63))
+        if seed is not None:
+            return np.random.default_rng([self.noise_seed, int(seed)])
+        words = np.r_[start.xy_cm, start.yaw, start.target_cm].astype(np.float64).view(np.uint32)
+        return np.random.default_rng([self.noise_seed, *words.tolist()])
+
+    def _set_ctrl(self, policy_ctrl: np.ndarray) -> None:
+        self.data.ctrl[self.policy_ctrl_ids] = policy_ctrl
         if self.held_ctrl_ids.size:
             self.data.ctrl[self.held_ctrl_ids] = self.cfg.claw_hold_angle
+
+    def _apply_controls(self, action: np.ndarray) -> None:
+        """Action -> the task's controls -> the scenario's control path -> the actuators."""
+        ctrl = task.action_to_controls(np.asarray(action, dtype=np.float64), self.cfg, np)
+        dt = self.substeps * float(self.model.opt.timestep)
+        self._carry, ctrl = self.signals.controls(self._carry, np.asarray(ctrl, float), dt, np)
+        self._set_ctrl(ctrl)
 
     def step(self, action: Sequence[float]) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
         """One control step (``substeps`` physics steps with the action held)."""

@@ -191,14 +191,18 @@ class MjxPhysics:
         )
         return mjx.forward(self.model, d) if forward else d
 
-    def step(self, d: mjx.Data, ctrl: jax.Array) -> mjx.Data:
-        """``substeps`` physics steps with ``ctrl`` held."""
+    def step(
+        self, d: mjx.Data, ctrl: jax.Array, model_updates: dict[str, Any] | None = None
+    ) -> mjx.Data:
+        """``substeps`` physics steps with ``ctrl`` held; ``model_updates`` (field name ->
+        value, e.g. a scenario's per-episode gravity) replace fields of the model first."""
         d = d.replace(ctrl=jnp.asarray(ctrl, d.ctrl.dtype))
 
         step_fn = self._step_fn
+        model = self.model.tree_replace(model_updates) if model_updates else self.model
 
         def body(carry: Any, _: Any) -> tuple[Any, None]:
-            return step_fn(self.model, carry), None
+            return step_fn(model, carry), None
 
         d, _ = jax.lax.scan(body, d, None, length=self.substeps // self.fusion, unroll=self.unroll)
         return d

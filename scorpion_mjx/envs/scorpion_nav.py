@@ -9,6 +9,13 @@ is an alias for it, as in Playground's ``MjxEnv`` State. Brax's training wrapper
 All task math (observation, action scaling/sanitising, reward, start distribution, invalid
 physics, termination penalty) comes from :mod:`scorpion_mjx.task`.
 
+Scenarios (:mod:`scorpion_mjx.scenarios`): ``scenario=`` applies one to every env: its model
+edits go into the C model before ``mjx.put_model`` (nothing per step), its terrain selects the
+model variant, and its control/sensing hooks and start-dependent model fields live in
+``info["scenario"]`` (only present when the scenario has any). For per-env randomization of
+the model, ``sys`` is the physics model (the ``mjx.Model`` on the ``mjx`` backend) and can be
+set, as Brax's ``DomainRandomizationVmapWrapper`` does (``scenarios.randomization_fn``).
+
 Episode bookkeeping: ``info["steps"]`` is the number of control steps taken in the episode.
 Under Brax's ``EpisodeWrapper`` (detected by the ``episode_metrics`` key it adds to ``info``)
 the wrapper counts steps and truncates, so the env only reads the count; used on its own the
@@ -28,7 +35,7 @@ import numpy as np
 from brax.envs import base as brax_base
 from flax import struct
 
-from scorpion_mjx import task
+from scorpion_mjx import scenarios, task
 from scorpion_mjx.envs.config import BACKENDS, EnvConfig
 from scorpion_mjx.paths import scene_path
 
@@ -36,6 +43,8 @@ HOME_KEYFRAME = "home"
 BASE_BODY = "base"
 #: Key Brax's EpisodeWrapper adds to ``info``; its presence means the wrapper counts steps.
 _EPISODE_WRAPPER_KEY = "episode_metrics"
+#: Key of the scenario's per-env state in ``info`` (control-path carry, episode model fields).
+SCENARIO_KEY = "scenario"
 
 
 @struct.dataclass
@@ -58,11 +67,17 @@ def default_model_path() -> Path:
     raise FileNotFoundError(f"no model: {real} does not exist (and no stand-in found)")
 
 
-def load_model(model_path: str | os.PathLike | None, config: EnvConfig) -> mujoco.MjModel:
+def load_model(
+    model_path: str | os.PathLike | None,
+    config: EnvConfig,
+    scenario: scenarios.Scenario | str | None = None,
+) -> mujoco.MjModel:
+    """The C model the env simulates: the scene (or the scenario's terrain variant) with the
+    scenario's model edits and the config's solver overrides."""
     path = Path(model_path) if model_path is not None else default_model_path()
     if not path.exists():
         raise FileNotFoundError(f"model file not found: {path}")
-    m = mujoco.MjModel.from_xml_path(str(path))
+    m = scenarios.load_mj_model(path, scenarios.get(scenario))
     # C MuJoCo silently resets to qpos0 on divergence; MJX cannot. Let it show as NaN in both.
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
     if config.solver_iterations is not None:
@@ -108,13 +123,21 @@ class ScorpionNav(brax_base.Env):
         task_config: task.TaskConfig | None = None,
         config: EnvConfig | None = None,
         model_path: str | os.PathLike | None = None,
+        scenario: scenarios.Scenario | str | None = None,
     ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"backend={backend!r}; expected one of {BACKENDS}")
         self.task = task_config if task_config is not None else task.TaskConfig()
         self.config = config if config is not None else EnvConfig()
         self.model_path = Path(model_path) if model_path is not None else default_model_path()
-        self.mj_model = load_model(self.model_path, self.config)
+        self.scenario = scenarios.get(scenario)
+        if self.scenario.has_episode_model and backend != "mjx":
+            raise ValueError(
+                f"scenario {self.scenario.label()} sets model fields per episode, which the "
+                "C MuJoCo backend (one model for the batch) cannot; use backend='mjx', the "
+                "ReplayEnv, or a world-frame slope (Slope(frame='world'))"
+            )
+        self.mj_model = load_model(self.model_path, self.config, self.scenario)
         self.substeps = substeps_for(self.mj_model, self.task)
         self._backend = backend
         m = self.mj_model
@@ -159,6 +182,13 @@ class ScorpionNav(brax_base.Env):
             _quat_mul(jnp.asarray(task.yaw_to_quat(np.float64(-home_yaw), np)), home_quat)
         )
 
+        self.robot = scenarios.RobotIndex.of(m)
+        self.signals = scenarios.SignalPath(self.scenario, self.robot, self.task.observation_size)
+        self._neutral_ctrl = np.asarray(
+            task.action_to_controls(np.zeros(self.task.action_size), self.task, np)
+        )
+        self._scenario_state = (not self.signals.identity) or self.scenario.has_episode_model
+
         if backend == "mjx":
             from scorpion_mjx.envs.physics_mjx import MjxPhysics
 
@@ -181,8 +211,17 @@ class ScorpionNav(brax_base.Env):
 
     # ------------------------------------------------------------ properties
     @property
-    def sys(self) -> mujoco.MjModel:
-        return self.mj_model
+    def sys(self) -> Any:
+        """The model the physics steps: the ``mjx.Model`` (mjx backend), else the C model.
+
+        Settable on the mjx backend, for Brax's ``DomainRandomizationVmapWrapper``."""
+        return self.physics.model if self._backend == "mjx" else self.mj_model
+
+    @sys.setter
+    def sys(self, value: Any) -> None:
+        if self._backend != "mjx":
+            raise ValueError("per-env models (domain randomization) need backend='mjx'")
+        self.physics.model = value
 
     @property
     def observation_size(self) -> int:
@@ -203,9 +242,15 @@ class ScorpionNav(brax_base.Env):
 
     # --------------------------------------------------------------- helpers
     def controls(self, clean_action: jax.Array) -> jax.Array:
-        """Full ctrl vector: policy actuators from the action, claws held, others at home."""
-        ctrl = jnp.asarray(self.home_ctrl, clean_action.dtype)
-        ctrl = ctrl.at[self._policy_ids].set(task.action_to_controls(clean_action, self.task, jnp))
+        """Full ctrl vector: policy actuators from the action, claws held, others at home.
+
+        The task's controls only: the scenario's control path (which keeps state) is applied
+        in ``step``."""
+        return self._full_ctrl(task.action_to_controls(clean_action, self.task, jnp))
+
+    def _full_ctrl(self, policy_ctrl: jax.Array) -> jax.Array:
+        ctrl = jnp.asarray(self.home_ctrl, policy_ctrl.dtype)
+        ctrl = ctrl.at[self._policy_ids].set(policy_ctrl)
         if self._held_ids.size:
             ctrl = ctrl.at[self._held_ids].set(self.task.claw_hold_angle)
         return ctrl
@@ -216,9 +261,28 @@ class ScorpionNav(brax_base.Env):
         a = self._qadr
         return qpos[..., a : a + 3], qpos[..., a + 3 : a + 7]
 
-    def observe(self, pipeline_state: Any, target_cm: jax.Array) -> jax.Array:
+    def observe(
+        self, pipeline_state: Any, target_cm: jax.Array, noise_key: jax.Array | None = None
+    ) -> jax.Array:
+        """The policy's observation: the task's, through the scenario's sensing (if any);
+        noise needs ``noise_key``."""
         pos, quat = self.base_pose(pipeline_state)
-        return task.observation(pos, quat, target_cm, self.task, jnp)
+        pos, quat = self.signals.pose(pos, quat, pipeline_state.time, jnp)
+        obs = task.observation(pos, quat, target_cm, self.task, jnp)
+        if self.signals.noise_size and noise_key is not None:
+            normals = jax.random.normal(noise_key, (self.signals.noise_size,), obs.dtype)
+            obs = self.signals.observation(obs, normals, jnp)
+        return obs
+
+    def _scenario_info(self, xy_cm: Any, yaw: Any, target_cm: Any) -> dict[str, Any]:
+        """The scenario's per-env state at a start: control-path carry, episode fields."""
+        dtype = jnp.zeros(()).dtype
+        carry = self.signals.init(jnp.asarray(self._neutral_ctrl, dtype), jnp)
+        model: dict[str, Any] = {}
+        if self.scenario.has_episode_model:
+            start = scenarios.EpisodeStart(yaw=yaw, xy_cm=xy_cm, target_cm=target_cm)
+            model = scenarios.episode_updates(self.physics.model, self.scenario, start, self.robot)
+        return {"carry": carry, "model": model}
 
     def start_qpos(self, xy_cm: Any, yaw: Any) -> jax.Array:
         """The home pose (legs' loops closed) with only the base moved to xy_cm and turned.
@@ -240,8 +304,11 @@ class ScorpionNav(brax_base.Env):
         return self.physics.init(qpos, qvel, ctrl, forward=forward)
 
     def _random_start(self, key: jax.Array, forward: bool = True) -> Any:
-        xy_cm, yaw = task.start_pose(jax.random.uniform(key, (3,)), self.task, jnp)
+        xy_cm, yaw = self._start_pose(key)
         return self._place(xy_cm, yaw, forward=forward)
+
+    def _start_pose(self, key: jax.Array) -> tuple[jax.Array, jax.Array]:
+        return task.start_pose(jax.random.uniform(key, (3,)), self.task, jnp)
 
     def _draw_target(self, key: jax.Array) -> jax.Array:
         if self.config.random_target:
@@ -260,7 +327,14 @@ class ScorpionNav(brax_base.Env):
             "nan_actions": zero,
         }
 
-    def _state(self, pipeline_state: Any, rng: jax.Array, target_cm: jax.Array) -> State:
+    def _state(
+        self,
+        pipeline_state: Any,
+        rng: jax.Array,
+        target_cm: jax.Array,
+        xy_cm: Any = None,
+        yaw: Any = None,
+    ) -> State:
         zero = jnp.zeros(())
         info = {
             "rng": rng,
@@ -268,9 +342,13 @@ class ScorpionNav(brax_base.Env):
             "steps": zero,
             "truncation": zero,
         }
+        noise_key = None
+        if self._scenario_state:
+            info[SCENARIO_KEY] = self._scenario_info(xy_cm, yaw, target_cm)
+            noise_key = jax.random.fold_in(rng, 1)
         return State(
             pipeline_state=pipeline_state,
-            obs=self.observe(pipeline_state, target_cm),
+            obs=self.observe(pipeline_state, target_cm, noise_key),
             reward=zero,
             done=zero,
             metrics=self._metrics(pipeline_state, target_cm),
@@ -289,7 +367,9 @@ class ScorpionNav(brax_base.Env):
         """
         rng, k_start, k_target = jax.random.split(rng, 3)
         target = self._draw_target(k_target)
-        return self._state(self._random_start(k_start, forward=forward), rng, target)
+        xy_cm, yaw = self._start_pose(k_start)
+        ps = self._place(xy_cm, yaw, forward=forward)
+        return self._state(ps, rng, target, xy_cm, yaw)
 
     def reset_to(
         self,
@@ -303,7 +383,9 @@ class ScorpionNav(brax_base.Env):
         if target_cm is None:
             target_cm = self.config.target_cm
         target = jnp.asarray(target_cm, jnp.zeros(()).dtype)
-        return self._state(self._place(xy_cm, yaw), rng, target)
+        xy_cm = jnp.asarray(xy_cm, target.dtype)
+        yaw = jnp.asarray(yaw, target.dtype)
+        return self._state(self._place(xy_cm, yaw), rng, target, xy_cm, yaw)
 
     def set_target(self, state: State, target_cm: Any) -> State:
         """Move the waypoint (cm): the observation is recomputed in the new frame."""
@@ -311,7 +393,8 @@ class ScorpionNav(brax_base.Env):
             jnp.asarray(target_cm, state.info["target_cm"].dtype), state.info["target_cm"].shape
         )
         info = dict(state.info, target_cm=target)
-        return state.replace(obs=self.observe(state.pipeline_state, target), info=info)
+        key = jax.random.fold_in(info["rng"], 2) if self.signals.noise_size else None
+        return state.replace(obs=self.observe(state.pipeline_state, target, key), info=info)
 
     def step(self, state: State, action: jax.Array) -> State:
         cfg = self.task
@@ -319,8 +402,20 @@ class ScorpionNav(brax_base.Env):
         action = jnp.asarray(action, dtype)
         clean, bad = task.sanitize_action(action, jnp)
         prev_pos, _ = self.base_pose(state.pipeline_state)
+        info = dict(state.info)
 
-        ps = self.physics.step(state.pipeline_state, self.controls(clean))
+        policy_ctrl = task.action_to_controls(clean, cfg, jnp)
+        scenario = info.get(SCENARIO_KEY)
+        if scenario is None:
+            ps = self.physics.step(state.pipeline_state, self._full_ctrl(policy_ctrl))
+        else:
+            carry, policy_ctrl = self.signals.controls(scenario["carry"], policy_ctrl, self.dt, jnp)
+            scenario = {"carry": carry, "model": scenario["model"]}
+            ctrl = self._full_ctrl(policy_ctrl)
+            if scenario["model"]:
+                ps = self.physics.step(state.pipeline_state, ctrl, scenario["model"])
+            else:
+                ps = self.physics.step(state.pipeline_state, ctrl)
 
         pos, quat = self.base_pose(ps)
         invalid = task.invalid_physics(ps.qpos, ps.qvel, quat, cfg, jnp)
@@ -328,10 +423,17 @@ class ScorpionNav(brax_base.Env):
         # Replace an invalid env by a fresh (finite) random start so that NaN never leaves the
         # env. Its derived quantities are not recomputed (that would compile and run a second
         # forward pass every step); the next physics step recomputes them from qpos/qvel.
-        info = dict(state.info)
         rng, key = jax.random.split(info["rng"])
-        fresh = self._random_start(key, forward=False)
+        fresh_xy, fresh_yaw = self._start_pose(key)
+        fresh = self._place(fresh_xy, fresh_yaw, forward=False)
         ps = self.physics.where(invalid, fresh, ps)
+        noise_key = None
+        if scenario is not None:
+            restart = self._scenario_info(fresh_xy, fresh_yaw, info["target_cm"])
+            info[SCENARIO_KEY] = jax.tree_util.tree_map(
+                lambda f, x: jnp.where(invalid, f, x), restart, scenario
+            )
+            noise_key = jax.random.fold_in(key, 1)
         pos, _ = self.base_pose(ps)
         target = info["target_cm"]
 
@@ -361,7 +463,7 @@ class ScorpionNav(brax_base.Env):
         )
         return state.replace(
             pipeline_state=ps,
-            obs=self.observe(ps, target),
+            obs=self.observe(ps, target, noise_key),
             reward=reward.astype(dtype),
             done=done.astype(dtype),
             metrics=metrics,
@@ -374,6 +476,10 @@ def make_env(
     task: task.TaskConfig | None = None,
     config: EnvConfig | None = None,
     model_path: str | os.PathLike | None = None,
+    scenario: scenarios.Scenario | str | None = None,
 ) -> ScorpionNav:
-    """The waypoint environment on the ``mjx`` (pure JAX) or ``mujoco`` (C, CPU) backend."""
-    return ScorpionNav(backend=backend, task_config=task, config=config, model_path=model_path)
+    """The waypoint environment on the ``mjx`` (pure JAX) or ``mujoco`` (C, CPU) backend,
+    optionally under a scenario (``scorpion_mjx.scenarios``) applied to every env."""
+    return ScorpionNav(
+        backend=backend, task_config=task, config=config, model_path=model_path, scenario=scenario
+    )

@@ -180,6 +180,10 @@ def _training_wrap_fn():
             info["time_out"] = jnp.asarray(info["truncation"], state.done.dtype)
             if "target_cm" in info:
                 info["target_cm"] = where_done(fresh.info["target_cm"], info["target_cm"])
+            if "scenario" in info:  # a scenario's per-env state restarts with the episode
+                info["scenario"] = jax.tree.map(
+                    where_done, fresh.info["scenario"], info["scenario"]
+                )
             obs = where_done(fresh.obs, state.obs)
             return state.replace(pipeline_state=pipeline_state, obs=obs, info=info)
 
