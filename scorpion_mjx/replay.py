@@ -244,16 +244,23 @@ class ReplayEnv:
         self._carry, ctrl = self.signals.controls(self._carry, np.asarray(ctrl, float), dt, np)
         self._set_ctrl(ctrl)
 
+    def _advance(self) -> bool:
+        """Step the physics through one control step with ``data.ctrl`` as set; True if it
+        diverged (MuJoCo's bad-QACC warning). The one place the physics is stepped, so that
+        another engine can stand in for C MuJoCo behind the same task and scenario code
+        (``scorpion_mjx.evaluation.bullet_replay``)."""
+        warn = self.data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
+        bad_qacc_before = int(warn.number)
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+        return int(warn.number) > bad_qacc_before
+
     def step(self, action: Sequence[float]) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
         """One control step (``substeps`` physics steps with the action held)."""
         action = np.asarray(action, dtype=np.float64).reshape(self.cfg.action_size)
         _, bad = task.sanitize_action(action, np)
         self._apply_controls(action)
-        warn = self.data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
-        bad_qacc_before = int(warn.number)
-        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+        diverged = self._advance()
         self.steps += 1
-        diverged = int(warn.number) > bad_qacc_before
         invalid = bool(
             task.invalid_physics(self.data.qpos, self.data.qvel, self.base_quat, self.cfg, np)
         )

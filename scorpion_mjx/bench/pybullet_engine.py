@@ -98,16 +98,27 @@ class Actuator:
     joint: str
     kind: str  # "velocity" or "position"
     force: float
+    #: Target = gain * ctrl. MuJoCo's servo force is gainprm[0] * ctrl + bias, bias =
+    #: -kv * speed (velocity) or -kp * angle (position), so its set point is
+    #: gainprm[0] / kv * ctrl: 1 as built, less for a weakened motor (scenarios.WeakMotor).
+    gain: float = 1.0
 
 
-def mjcf_facts(model_path: str | Path | None = None) -> dict[str, Any]:
+def mjcf_facts(model: Any = None) -> dict[str, Any]:
     """What the PyBullet copy takes from the MJCF scene: timestep, gravity, floor friction,
-    actuators (joint, type, force limit), joint names in qpos order."""
+    actuators (joint, type, force limit, gain), joint names in qpos order.
+
+    ``model``: a scene path (default: the package's scene) or a loaded ``mujoco.MjModel``
+    (e.g. one a scenario has edited)."""
     import mujoco
 
     from scorpion_mjx.paths import scene_path
 
-    m = mujoco.MjModel.from_xml_path(str(model_path or scene_path()))
+    if isinstance(model, mujoco.MjModel):
+        m, where = model, "the MjModel"
+    else:
+        where = str(model or scene_path())
+        m = mujoco.MjModel.from_xml_path(where)
     acts = []
     for i in range(m.nu):
         jid = int(m.actuator_trnid[i, 0])
@@ -115,12 +126,15 @@ def mjcf_facts(model_path: str | Path | None = None) -> dict[str, Any]:
         force = float(np.max(np.abs(m.actuator_forcerange[i])))
         if not m.actuator_forcelimited[i] and not force:
             force = 1e3
+        stiffness = -m.actuator_biasprm[i, 1 if kind == "position" else 2]
+        gain = float(m.actuator_gainprm[i, 0] / stiffness) if stiffness else 1.0
         acts.append(
             Actuator(
                 name=mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i),
                 joint=mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, jid),
                 kind=kind,
                 force=force,
+                gain=gain,
             )
         )
     hinges = {}
@@ -134,7 +148,7 @@ def mjcf_facts(model_path: str | Path | None = None) -> dict[str, Any]:
     free = sum(int(t) == int(mujoco.mjtJoint.mjJNT_FREE) for t in m.jnt_type)
     if 7 * free + len(hinges) != m.nq:
         raise ValueError(
-            f"{model_path or scene_path()}: the PyBullet copy maps one free joint and 1-DoF "
+            f"{where}: the PyBullet copy maps one free joint and 1-DoF "
             f"joints only; {m.nq - 7 * free - len(hinges)} qpos entries are of other joints"
         )
     floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
@@ -149,13 +163,20 @@ def mjcf_facts(model_path: str | Path | None = None) -> dict[str, Any]:
 
 
 class BulletScorpion:
-    """One PyBullet client with the scorpion on a plane."""
+    """One PyBullet client with the scorpion on a plane.
+
+    Friction: Bullet combines two bodies' friction coefficients by their product (MuJoCo by
+    their maximum), so the plane gets 1 and every robot link the floor's coefficient: each
+    contact then has the MJCF's coefficient. ``solver`` (keyword arguments of
+    ``setPhysicsEngineParameter``) adds to the timestep and iterations set here.
+    """
 
     def __init__(
         self,
         urdf: str | Path | None = None,
         facts: dict[str, Any] | None = None,
         loop_max_force: float = LOOP_MAX_FORCE,
+        solver: dict[str, Any] | None = None,
     ) -> None:
         import pybullet as p
 
@@ -173,11 +194,11 @@ class BulletScorpion:
             numSolverIterations=SOLVER_ITERATIONS,
             physicsClientId=cid,
         )
+        if solver:
+            p.setPhysicsEngineParameter(**solver, physicsClientId=cid)
         plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid)
         self.plane = p.createMultiBody(0, plane, physicsClientId=cid)
-        p.changeDynamics(
-            self.plane, -1, lateralFriction=self.facts["friction"], physicsClientId=cid
-        )
+        p.changeDynamics(self.plane, -1, lateralFriction=1.0, physicsClientId=cid)
         self.robot = p.loadURDF(
             str(self.urdf),
             basePosition=[0, 0, 0.2],
@@ -255,12 +276,12 @@ class BulletScorpion:
         for (j, act), u in zip(self.actuators, ctrl, strict=True):
             if act.kind == "velocity":
                 p.setJointMotorControl2(
-                    self.robot, j, p.VELOCITY_CONTROL, targetVelocity=float(u),
+                    self.robot, j, p.VELOCITY_CONTROL, targetVelocity=act.gain * float(u),
                     force=act.force, physicsClientId=cid,
                 )  # fmt: skip
             else:
                 p.setJointMotorControl2(
-                    self.robot, j, p.POSITION_CONTROL, targetPosition=float(u),
+                    self.robot, j, p.POSITION_CONTROL, targetPosition=act.gain * float(u),
                     force=act.force, physicsClientId=cid,
                 )  # fmt: skip
 

@@ -34,6 +34,7 @@ def simulate_mjx(
     targets_cm: np.ndarray,
     progress: bool = True,
     desc: str = "runs",
+    scenario: Any = None,
 ) -> Rollout:
     """Run all starts at once in MJX; same outputs as ``protocols.simulate_mujoco``.
 
@@ -53,6 +54,7 @@ def simulate_mjx(
         targets_cm,
         progress,
         desc,
+        scenario,
     )
 
 
@@ -92,7 +94,16 @@ def _batched_controller(controller: Controller, obs: np.ndarray) -> np.ndarray:
 
 
 def _simulate_env(
-    make_env, model_path, cfg, controller, starts_xy_cm, starts_yaw, targets_cm, progress, desc
+    make_env,
+    model_path,
+    cfg,
+    controller,
+    starts_xy_cm,
+    starts_yaw,
+    targets_cm,
+    progress,
+    desc,
+    scenario=None,
 ) -> Rollout:
     import time
 
@@ -101,7 +112,7 @@ def _simulate_env(
     from tqdm import tqdm
 
     t0 = time.perf_counter()
-    env = make_env(backend="mjx", task=cfg, model_path=model_path)
+    env = make_env(backend="mjx", task=cfg, model_path=model_path, scenario=scenario)
     n, steps = len(starts_xy_cm), len(targets_cm)
     reset = jax.jit(jax.vmap(lambda xy, yaw, tgt: env.reset_to(xy, yaw, tgt)))
     step = jax.jit(jax.vmap(env.step))

@@ -23,7 +23,9 @@ from scorpion_mjx import task
 from scorpion_mjx.evaluation import metrics
 
 PROTOCOLS: tuple[str, ...] = ("random-starts", "waypoint-shift")
-ENGINES: tuple[str, ...] = ("mujoco", "mjx")
+ENGINES: tuple[str, ...] = ("mujoco", "mjx", "pybullet")
+#: Engines that step each run through a ``ReplayEnv`` (C MuJoCo, or PyBullet behind it).
+STEPPED_ENGINES: tuple[str, ...] = ("mujoco", "pybullet")
 
 Controller = Callable[[np.ndarray], np.ndarray]
 
@@ -42,6 +44,8 @@ class Rollout:
     target_cm: np.ndarray  # (T+1, 2): the target each sample is measured against
     terminated_step: list[int | None]
     timing: dict[str, float] = dataclasses.field(default_factory=dict)
+    #: Per run, what the engine measures beyond the task (PyBullet: loop gaps); may be empty.
+    run_stats: list[dict[str, Any]] = dataclasses.field(default_factory=list)
 
 
 def draw_starts(runs: int, seed: int, cfg: task.TaskConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -81,6 +85,34 @@ def default_workers(runs: int, steps: int = PARALLEL_MIN_STEPS) -> int:
 _WORKER_ENVS: dict[Any, Any] = {}
 
 
+def make_replay_env(
+    engine: str,
+    model_path: Any,
+    cfg: task.TaskConfig,
+    scenario: Any = None,
+    bullet_settings: Any = None,
+) -> Any:
+    """The stepped env of ``engine``: a ``ReplayEnv`` (C MuJoCo) or a ``BulletReplayEnv``."""
+    if engine == "mujoco":
+        from scorpion_mjx.replay import ReplayEnv
+
+        return ReplayEnv(model_path, cfg, scenario=scenario)
+    if engine == "pybullet":
+        from scorpion_mjx.evaluation.bullet_replay import BulletReplayEnv
+
+        return BulletReplayEnv(model_path, cfg, scenario=scenario, settings=bullet_settings)
+    raise ValueError(f"engine {engine!r} is not stepped run by run; expected {STEPPED_ENGINES}")
+
+
+def clear_env_cache() -> None:
+    """Close and forget the envs this process cached (PyBullet clients are a finite resource)."""
+    for env in _WORKER_ENVS.values():
+        close = getattr(env, "close", None)
+        if close is not None:
+            close()
+    _WORKER_ENVS.clear()
+
+
 def _replay_run(
     model_path: Any,
     cfg: task.TaskConfig,
@@ -88,14 +120,17 @@ def _replay_run(
     start_xy_cm: np.ndarray,
     start_yaw: float,
     targets_cm: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int | None]:
-    """One run in C MuJoCo; the ``ReplayEnv`` is cached per process (model, task)."""
-    from scorpion_mjx.replay import ReplayEnv
-
-    key = (str(model_path), cfg)
+    engine: str = "mujoco",
+    scenario: Any = None,
+    bullet_settings: Any = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int | None, dict[str, Any]]:
+    """One run; the env is cached per process (engine, model, task, scenario, settings)."""
+    key = (engine, str(model_path), cfg, scenario, bullet_settings)
     env = _WORKER_ENVS.get(key)
     if env is None:
-        env = _WORKER_ENVS[key] = ReplayEnv(model_path, cfg)
+        env = _WORKER_ENVS[key] = make_replay_env(
+            engine, model_path, cfg, scenario, bullet_settings
+        )
     steps = len(targets_cm)
     xy = np.full((steps + 1, 2), np.nan)
     yaw = np.full(steps + 1, np.nan)
@@ -112,7 +147,8 @@ def _replay_run(
             term = k + 1
             break
         xy[k + 1], yaw[k + 1], dist[k + 1] = info["xy_cm"], info["yaw"], info["distance_cm"]
-    return xy, yaw, dist, term
+    stats = env.loop_gap_stats() if hasattr(env, "loop_gap_stats") else {}
+    return xy, yaw, dist, term, stats
 
 
 def simulate_mujoco(
@@ -125,11 +161,15 @@ def simulate_mujoco(
     progress: bool = True,
     desc: str = "runs",
     workers: int | None = None,
+    scenario: Any = None,
+    engine: str = "mujoco",
+    bullet_settings: Any = None,
 ) -> Rollout:
-    """Run every start in C MuJoCo (``ReplayEnv``), spread over ``workers`` processes.
+    """Run every start in C MuJoCo (``ReplayEnv``; or PyBullet, ``engine="pybullet"``),
+    spread over ``workers`` processes, in the world of ``scenario`` (None: nominal).
 
-    Every run is stepped start to end by one ``ReplayEnv`` (``mj_step`` with its warm start
-    kept), so the result does not depend on ``workers``. With ``workers > 1`` the controller
+    Every run is stepped start to end by one env (``mj_step`` with its warm start kept), so
+    the result does not depend on ``workers``. With ``workers > 1`` the controller
     is pickled to ``spawn``-ed processes (a ``Policy`` or ``HeadingController`` can be) and
     must be stateless; a controller that cannot be pickled runs in this process.
     """
@@ -138,12 +178,12 @@ def simulate_mujoco(
 
     from tqdm import tqdm
 
-    from scorpion_mjx.replay import ReplayEnv
-
     t0 = time.perf_counter()
     n, steps = len(starts_xy_cm), len(targets_cm)
     workers = default_workers(n, steps) if workers is None else max(1, min(int(workers), n))
-    ReplayEnv(model_path, cfg)  # a bad model fails here, not in a worker
+    # A bad model or scenario fails here, not in a worker.
+    probe = make_replay_env(engine, model_path, cfg, scenario, bullet_settings)
+    getattr(probe, "close", lambda: None)()
     if workers > 1:
         try:
             pickle.dumps(controller)
@@ -153,10 +193,12 @@ def simulate_mujoco(
     yaw = np.full((n, steps + 1), np.nan)
     dist = np.full((n, steps + 1), np.nan)
     term: list[int | None] = [None] * n
+    stats: list[dict[str, Any]] = [{} for _ in range(n)]
     bar = tqdm(total=n, desc=desc, disable=not progress, unit="run", leave=False)
+    extra = (engine, scenario, bullet_settings)
 
     def store(i: int, result: tuple) -> None:
-        xy[i], yaw[i], dist[i], term[i] = result
+        xy[i], yaw[i], dist[i], term[i], stats[i] = result
         bar.update()
 
     try:
@@ -171,6 +213,7 @@ def simulate_mujoco(
                         starts_xy_cm[i],
                         float(starts_yaw[i]),
                         targets_cm,
+                        *extra,
                     ),
                 )
         else:
@@ -189,6 +232,7 @@ def simulate_mujoco(
                         starts_xy_cm[i],
                         float(starts_yaw[i]),
                         targets_cm,
+                        *extra,
                     ): i
                     for i in range(n)
                 }
@@ -196,9 +240,11 @@ def simulate_mujoco(
                     store(futures[f], f.result())
     finally:
         bar.close()
+        if engine != "mujoco":
+            clear_env_cache()  # PyBullet clients: do not keep them past this call
     t = np.arange(steps + 1) * cfg.control_dt
     timing = {"simulate_s": time.perf_counter() - t0, "compile_s": 0.0, "workers": workers}
-    return Rollout(t, xy, yaw, dist, sample_targets(targets_cm), term, timing)
+    return Rollout(t, xy, yaw, dist, sample_targets(targets_cm), term, timing, stats)
 
 
 def simulate(
@@ -212,8 +258,12 @@ def simulate(
     progress: bool = True,
     desc: str = "runs",
     workers: int | None = None,
+    scenario: Any = None,
+    bullet_settings: Any = None,
 ) -> Rollout:
-    if engine == "mujoco":
+    """Every start in ``engine`` under ``scenario`` (a ``scorpion_mjx.scenarios`` scenario;
+    None: the nominal world). ``bullet_settings``: PyBullet's solver settings."""
+    if engine in STEPPED_ENGINES:
         return simulate_mujoco(
             model_path,
             cfg,
@@ -224,12 +274,23 @@ def simulate(
             progress,
             desc,
             workers,
+            scenario=scenario,
+            engine=engine,
+            bullet_settings=bullet_settings,
         )
     if engine == "mjx":
         from scorpion_mjx.evaluation.mjx_engine import simulate_mjx
 
         return simulate_mjx(
-            model_path, cfg, controller, starts_xy_cm, starts_yaw, targets_cm, progress, desc
+            model_path,
+            cfg,
+            controller,
+            starts_xy_cm,
+            starts_yaw,
+            targets_cm,
+            progress,
+            desc,
+            scenario=scenario,
         )
     raise ValueError(f"unknown engine {engine!r}; expected one of {ENGINES}")
 
@@ -262,18 +323,33 @@ def random_starts(
     target_cm: tuple[float, float] = (0.0, 0.0),
     progress: bool = True,
     workers: int | None = None,
+    scenario: Any = None,
+    bullet_settings: Any = None,
 ) -> tuple[dict[str, Any], Rollout]:
     """The paper's failure-rate protocol. Returns (result dict, rollout)."""
     xy0, yaw0 = draw_starts(runs, seed, cfg)
     targets = np.tile(np.asarray(target_cm, dtype=np.float64), (steps, 1))
     roll = simulate(
-        engine, model_path, cfg, controller, xy0, yaw0, targets, progress, "random-starts", workers
+        engine,
+        model_path,
+        cfg,
+        controller,
+        xy0,
+        yaw0,
+        targets,
+        progress,
+        "random-starts",
+        workers,
+        scenario=scenario,
+        bullet_settings=bullet_settings,
     )
     rows = _rows(roll, xy0, yaw0)
     for row, d, xy in zip(rows, roll.dist_cm, roll.xy_cm, strict=True):
         row.update(metrics.run_metrics(d, cfg.control_dt, margin_cm, window_s))
         last = np.flatnonzero(np.isfinite(xy[:, 0]))[-1]
         row["final_x_cm"], row["final_y_cm"] = float(xy[last, 0]), float(xy[last, 1])
+    for row, extra in zip(rows, roll.run_stats, strict=False):
+        row.update(extra)
     result = {
         "protocol": "random-starts",
         "steps": steps,
@@ -282,9 +358,19 @@ def random_starts(
         "window_s": window_s,
         "target_cm": list(map(float, target_cm)),
         **metrics.summarize(rows),
+        **_gap_summary(rows),
         "per_run": rows,
     }
     return result, roll
+
+
+def _gap_summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Loop gaps over all runs (PyBullet), or nothing where the engine reports none."""
+    worst = [r["loop_gap_max_mm"] for r in rows if r.get("loop_gap_max_mm") is not None]
+    mean = [r["loop_gap_mean_mm"] for r in rows if r.get("loop_gap_mean_mm") is not None]
+    if not worst:
+        return {}
+    return {"loop_gap_max_mm": float(max(worst)), "loop_gap_mean_mm": float(np.mean(mean))}
 
 
 def waypoint_shift(
@@ -302,6 +388,8 @@ def waypoint_shift(
     start_xy_cm: tuple[float, float] = (0.0, 0.0),
     progress: bool = True,
     workers: int | None = None,
+    scenario: Any = None,
+    bullet_settings: Any = None,
 ) -> tuple[dict[str, Any], Rollout]:
     """The paper's waypoint-shift run: one start at ``start_xy_cm`` with a seeded random yaw;
     the target is each phase's point for that phase's duration (s)."""
@@ -325,6 +413,8 @@ def waypoint_shift(
         progress,
         "waypoint-shift",
         workers,
+        scenario=scenario,
+        bullet_settings=bullet_settings,
     )
     phase_rows = []
     for (point, duration), (a, b) in zip(phases, bounds, strict=True):

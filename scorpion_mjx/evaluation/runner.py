@@ -23,6 +23,8 @@ from scorpion_mjx import task
 from scorpion_mjx.evaluation import protocols
 
 REPORT_NAME = "report.json"
+#: The gaits of ``bullet_replay.gait_check``, in print order.
+GAIT_NAMES: tuple[str, ...] = ("walk", "turn")
 CONTROLLERS: tuple[str, ...] = ("policy", "heading")
 
 
@@ -201,8 +203,13 @@ def evaluate_controller(
     shift_phase_s: float = 200.0,
     progress: bool = True,
     workers: int | None = None,
+    scenario: Any = None,
+    bullet_settings: Any = None,
 ) -> tuple[dict[str, Any], dict[str, protocols.Rollout]]:
-    """Run the protocols; return ({protocol: result}, {protocol: rollout}). Writes nothing."""
+    """Run the protocols; return ({protocol: result}, {protocol: rollout}). Writes nothing.
+
+    ``scenario``: a ``scorpion_mjx.scenarios`` scenario the runs happen in (None: nominal);
+    ``bullet_settings``: PyBullet's solver settings (``engine="pybullet"``)."""
     names = protocols.PROTOCOLS if protocol == "all" else (protocol,)
     for name in names:
         if name not in protocols.PROTOCOLS:
@@ -225,6 +232,8 @@ def evaluate_controller(
                 window_s=window_s,
                 progress=progress,
                 workers=workers,
+                scenario=scenario,
+                bullet_settings=bullet_settings,
             )
         else:
             phases = (((-50.0, -50.0), shift_phase_s), ((0.0, 0.0), shift_phase_s))
@@ -239,6 +248,8 @@ def evaluate_controller(
                 phases=phases,
                 progress=progress,
                 workers=workers,
+                scenario=scenario,
+                bullet_settings=bullet_settings,
             )
         res["wall_time_s"] = time.perf_counter() - t0
         res["timing"] = dict(roll.timing)
@@ -267,6 +278,8 @@ def run_evaluation(
     compare_baseline: bool = False,
     progress: bool = True,
     workers: int | None = None,
+    bullet_settings: Any = None,
+    gait_check_s: float | None = None,
 ) -> dict[str, Any]:
     """Evaluate a controller on the paper's protocols and (with ``out_dir``) write the results.
 
@@ -274,6 +287,10 @@ def run_evaluation(
     file path as ``controller`` (or ``policy_path``), or let
     ``controller_kind`` ("policy" with ``policy_path``, or "heading") pick one. Returns the
     report dict that is also written to ``out_dir/report.json``.
+
+    ``engine="pybullet"`` runs the protocols in PyBullet (``evaluation.bullet_replay``, solver
+    ``bullet_settings``); ``gait_check_s`` adds a walk-and-turn check of that many seconds in
+    the chosen engine and in C MuJoCo (speed, yaw rate, loop gaps) to the report.
     """
     t_start = time.perf_counter()
     if isinstance(controller, str | os.PathLike):  # run_evaluation("policy.npz", ...)
@@ -314,6 +331,7 @@ def run_evaluation(
         shift_phase_s=shift_phase_s,
         progress=progress,
         workers=workers,
+        bullet_settings=bullet_settings,
     )
     results, rollouts = evaluate_controller(controller, cfg, **kw)
     report = _assemble(results, desc, cfg, kw)
@@ -328,6 +346,8 @@ def run_evaluation(
         )
     else:
         b_rollouts = None
+    if gait_check_s:
+        report["gait_check"] = gait_checks(engine, model_path, cfg, gait_check_s, bullet_settings)
 
     if out is not None:
         files = []
@@ -362,8 +382,21 @@ def _assemble(results: dict, desc: dict, cfg: task.TaskConfig, kw: dict) -> dict
         "max_time_to_margin_s",
         "invalid_physics_runs",
     )
+    engine_facts: dict[str, Any] = {}
+    if kw["engine"] == "pybullet":
+        import dataclasses
+
+        from scorpion_mjx.evaluation.bullet_replay import BulletSettings
+
+        settings = kw.get("bullet_settings") or BulletSettings()
+        engine_facts = {
+            "bullet_settings": dataclasses.asdict(settings),
+            "loop_gap_max_mm": primary.get("loop_gap_max_mm"),
+            "loop_gap_mean_mm": primary.get("loop_gap_mean_mm"),
+        }
     return {
         **{k: primary.get(k) for k in keys},
+        **engine_facts,
         "protocol": primary["protocol"],
         "seed": kw["seed"],
         "margin_cm": kw["margin_cm"],
@@ -380,6 +413,30 @@ def _assemble(results: dict, desc: dict, cfg: task.TaskConfig, kw: dict) -> dict
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count()},
         "created": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }
+
+
+def gait_checks(
+    engine: str,
+    model_path: Any,
+    cfg: task.TaskConfig,
+    seconds: float,
+    bullet_settings: Any = None,
+    scenario: Any = None,
+) -> dict[str, Any]:
+    """``bullet_replay.gait_check`` (walk, turn in place) in C MuJoCo and, where it is the
+    engine, in PyBullet: {engine: result}."""
+    from scorpion_mjx.evaluation.bullet_replay import gait_check
+
+    out = {}
+    for name in dict.fromkeys(("mujoco", engine)):
+        if name not in protocols.STEPPED_ENGINES:
+            continue
+        env = protocols.make_replay_env(name, model_path, cfg, scenario, bullet_settings)
+        try:
+            out[name] = gait_check(env, seconds)
+        finally:
+            getattr(env, "close", lambda: None)()
+    return out
 
 
 def _plots(rollouts, out, margin_cm, cfg, title, prefix) -> list[str]:
@@ -464,6 +521,18 @@ def format_table(report: dict[str, Any]) -> str:
                     else " cm"
                 )
                 + f"; wall {res['wall_time_s']:.1f} s"
+            )
+        if rep.get("loop_gap_max_mm") is not None:
+            lines.append(
+                f"PyBullet loop gaps ({label or ''}{ctl}): max {rep['loop_gap_max_mm']:.2f} mm, "
+                f"mean of each step's largest {rep['loop_gap_mean_mm']:.2f} mm"
+            )
+    for engine, res in report.get("gait_check", {}).items():
+        for gait in GAIT_NAMES:
+            g = res[gait]
+            lines.append(
+                f"gait check {engine} {gait}: {g['speed_cm_s']:.2f} cm/s, yaw rate "
+                f"{g['yaw_rate_rad_s']:.3f} rad/s, loop gap max {g['loop_gap_max_mm']:.2f} mm"
             )
     if "baseline" in report:
         a, b = report, report["baseline"]
