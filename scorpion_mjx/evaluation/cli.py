@@ -188,12 +188,6 @@ def _check_args(p: argparse.ArgumentParser, a: argparse.Namespace) -> None:
     if len(set(engines)) != len(engines):
         p.error(f"--engines names an engine twice: {a.engines}")
     a.engine_list = engines
-    from scorpion_mjx import scenarios
-
-    try:
-        a.scenario_items = scenario_items(a.scenario)
-    except scenarios.ScenarioError as exc:
-        p.error(f"--scenario: {exc}")
 
 
 def scenario_items(text: str) -> list[tuple[str, object]]:
@@ -229,6 +223,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             return fail("--engine pybullet needs PyBullet: pip install 'scorpion_mjx[bullet]'")
 
     if args.scenario is not None:
+        if args.video:  # before anything imports mujoco (the scenarios do)
+            from scorpion_mjx.evaluation.video import choose_gl_backend
+
+            backend, why = choose_gl_backend()
+            if backend is None:
+                return fail(f"--video: {why}")
+        from scorpion_mjx import scenarios
+
+        try:
+            args.scenario_items = scenario_items(args.scenario)
+        except scenarios.ScenarioError as exc:
+            parser.error(f"--scenario: {exc}")
         return _scenario_main(args, fail)
     try:
         check_writable(args.out)
@@ -285,12 +291,6 @@ def _scenario_main(args: argparse.Namespace, fail) -> int:
 
     try:
         out = check_writable(args.out)
-        if args.video:
-            from scorpion_mjx.evaluation.video import choose_gl_backend
-
-            backend, why = choose_gl_backend()
-            if backend is None:
-                return fail(f"--video: {why}")
         if "mjx" in args.engine_list and "jax" not in sys.modules:
             os.environ.setdefault("NPROC", "1")
         from scorpion_mjx.evaluation import scenario_table as st

@@ -139,19 +139,23 @@ def record_run(
     height: int = 360,
     fps: float = 10.0,
     max_frames: int = 250,
+    scenario: Any = None,
+    still_path: Path | None = None,
 ) -> Path:
     """Replay one run in C MuJoCo and render it.
 
     A frame every ``stride`` control steps, with the stride chosen so that at most
     ``max_frames`` frames are rendered (software GL takes ~0.1 s a frame): a 1000-step run
-    becomes 250 frames at ``fps`` = 10, i.e. 4x real time.
+    becomes 250 frames at ``fps`` = 10, i.e. 4x real time. ``scenario``: the world of the run
+    (``scorpion_mjx.scenarios``; terrain is drawn, a slope is a tilted gravity and is not).
+    ``still_path``: also write the middle frame there as a PNG.
     """
     stride = max(1, -(-len(targets_cm) // max_frames))
     import mujoco
 
     from scorpion_mjx.replay import BASE_BODY, ReplayEnv
 
-    env = ReplayEnv(model_path, cfg)
+    env = ReplayEnv(model_path, cfg, scenario=scenario)
     renderer = make_renderer(env.model, width, height)
     cam = tracking_camera(mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, BASE_BODY))
     frames = []
@@ -173,4 +177,8 @@ def record_run(
                 break
     finally:
         renderer.close()
+    if still_path is not None:
+        import imageio.v2 as imageio
+
+        imageio.imwrite(Path(still_path).with_suffix(".png"), frames[len(frames) // 2])
     return write_frames(frames, path, fps)

@@ -1,0 +1,159 @@
+"""The scenario table of evaluate.py: the command line's errors, and the table on a tiny run."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from scorpion_mjx.evaluation import cli
+from scorpion_mjx.evaluation import scenario_table as st
+
+pytestmark = pytest.mark.timeout(300)
+
+
+def usage_error(capsys, *argv: str) -> str:
+    with pytest.raises(SystemExit) as exc:
+        cli.main(list(argv))
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    return err
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["--scenario", "no_such_scenario"], "unknown scenario 'no_such_scenario'"),
+        (["--scenario", "friction:mu=-1"], "mu=-1 is outside"),
+        (["--scenario", "friction:grip=2"], "unknown parameter 'grip'"),
+        (["--scenario", "friction:mu"], "expected param=value"),
+        (["--scenario", "slope:direction=sideways"], "direction='sideways'"),
+        (["--scenario", "friction,friction"], "listed twice"),
+        (["--scenario", ","], "no scenario"),
+        (
+            ["--scenario", "friction", "--engines", "mujoco,bullet3"],
+            "unknown engine(s) ['bullet3']",
+        ),
+        (["--scenario", "friction", "--engines", "mujoco,mujoco"], "names an engine twice"),
+        (["--scenario", "friction", "--protocol", "waypoint-shift"], "random-starts"),
+        (["--scenario", "friction", "--compare-baseline"], "column already"),
+        (["--scenario", "nominal", "--scenarios", "all"], "exclude each other"),
+        (["--scenario", "nominal", "--no-heading", "--controller", "heading"], "no column"),
+        (["--policy", "a.npz", "--policy", "b.npz"], "need --scenario"),
+        (["--engines", "mujoco"], "--engines needs --scenario"),
+        (["--engine", "pybullet", "--gait-check-s", "0"], "--gait-check-s must be > 0"),
+    ],
+)
+def test_bad_scenario_command_lines_are_one_line_errors(capsys, tmp_path, argv, needle):
+    err = usage_error(capsys, *argv, "--out", str(tmp_path))
+    assert needle in err, err
+
+
+def test_scenario_items_keep_the_names_as_written():
+    from scorpion_mjx import scenarios
+
+    items = cli.scenario_items("friction:mu=0.5, latency+noise")
+    assert [n for n, _ in items] == ["friction:mu=0.5", "latency+noise"]
+    assert items[0][1] == scenarios.Friction(mu=0.5)
+    assert {p.name for p in items[1][1].parts()} == {"latency", "noise"}
+    assert [n for n, _ in cli.scenario_items("all")] == list(scenarios.PRESETS)
+
+
+@pytest.fixture(scope="module")
+def tiny_table(tmp_path_factory):
+    """Two scenarios x the heading controller in C MuJoCo, 2 starts x 40 steps."""
+    from scorpion_mjx import scenarios
+
+    items = [("nominal", scenarios.Scenario()), ("weak", scenarios.WeakMotor(factor=0.0))]
+    cols = st.make_columns(heading=True, policies=None)
+    table = st.run_table(items, cols, engines=["mujoco"], runs=2, steps=40, progress=False)
+    out = tmp_path_factory.mktemp("table")
+    return table, out, st.write_table(table, out)
+
+
+def test_table_writer_writes_json_markdown_and_plot(tiny_table):
+    table, out, files = tiny_table
+    assert [f.name for f in files] == [
+        "scenario_table.md",
+        "scenario_table.png",
+        "scenario_table.json",
+    ]
+    data = json.loads((out / "scenario_table.json").read_text())
+    assert data["protocol"]["runs"] == 2 and data["engines"] == ["mujoco"]
+    assert [r["scenario"] for r in data["rows"]] == ["nominal", "weak"]
+    cell = data["rows"][0]["cells"]["mujoco"]["heading"]
+    assert cell["status"] == "ok" and cell["runs"] == 2 and len(cell["final_errors_cm"]) == 2
+    for key in (
+        "converged",
+        "mean_final_error_cm",
+        "median_final_error_cm",
+        "invalid_physics_runs",
+    ):
+        assert key in cell
+    assert (out / "scenario_table.png").stat().st_size > 1000
+    md = (out / "scenario_table.md").read_text()
+    assert "| nominal | `nominal` |" in md and "### C MuJoCo" in md
+    assert "| weak | `weak_motor(side='left', factor=0.0)` |" in md
+
+
+def test_the_table_measures_the_scenario(tiny_table):
+    """The same starts in both rows; a dead left motor moves the robot less far."""
+    table, _, _ = tiny_table
+    nominal, weak = (r["cells"]["mujoco"]["heading"] for r in table["rows"])
+    moved = [
+        abs(a - b) for a, b in zip(nominal["final_errors_cm"], weak["final_errors_cm"], strict=True)
+    ]
+    assert max(moved) > 0.5  # the scenario changed the runs
+
+
+def fake_table() -> dict:
+    def cell(conv, mean, invalid=0):
+        return {
+            "status": "ok",
+            "runs": 25,
+            "converged": conv,
+            "mean_final_error_cm": mean,
+            "median_final_error_cm": mean,
+            "mean_time_to_margin_s": 30.0,
+            "invalid_physics_runs": invalid,
+            "loop_gap_max_mm": 2.5,
+        }
+
+    skip = {"status": "unsupported", "reason": "PyBullet cannot run scenario x"}
+    return {
+        "protocol": {"name": "random-starts", "runs": 25, "steps": 1000, "seed": 0,
+                     "margin_cm": 5.0, "window_s": 10.0},  # fmt: skip
+        "engines": ["mujoco", "pybullet"],
+        "columns": [{"label": "heading"}, {"label": "policy"}],
+        "rows": [
+            {"scenario": "nominal", "label": "nominal",
+             "cells": {"mujoco": {"heading": cell(25, 2.3), "policy": cell(24, 1.5)},
+                       "pybullet": {"heading": cell(23, 3.0), "policy": cell(19, 3.0, 1)}}},
+            {"scenario": "x", "label": "x()",
+             "cells": {"mujoco": {"heading": cell(25, 2.0), "policy": cell(20, 4.0)},
+                       "pybullet": {"heading": skip, "policy": skip}}},
+        ],
+    }  # fmt: skip
+
+
+def test_markdown_gives_the_engines_difference_and_unsupported_cells():
+    md = st.format_markdown(fake_table())
+    assert "### PyBullet minus C MuJoCo" in md
+    assert "| nominal | -2 runs, 0.7 cm | -5 runs, 1.5 cm |" in md
+    assert "| x | n/a | n/a |" in md
+    assert "n/a: PyBullet cannot run scenario x" in md
+    assert "19/25 · 3.0 / 3.0 cm · 30 s · **1 invalid**" in md
+    assert "largest loop gap over all cells: 2.5 mm" in md
+
+
+def test_plot_of_a_table_with_unsupported_cells(tmp_path):
+    path = st.plot_table(fake_table(), tmp_path / "t.png")
+    assert path.stat().st_size > 1000
+
+
+def test_unknown_policy_column_is_a_clear_error(tmp_path, capsys):
+    rc = cli.main(["--scenario", "nominal", "--policy", str(tmp_path / "nope.npz"),
+                   "--runs", "1", "--steps", "1", "--out", str(tmp_path), "--quiet"])  # fmt: skip
+    assert rc == 1
+    assert "nope.npz" in capsys.readouterr().err
