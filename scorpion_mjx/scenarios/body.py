@@ -33,7 +33,8 @@ class Payload(Scenario):
     """A point mass of ``mass_kg`` fixed to the base at ``pos_m`` (m, base frame: +x forward
     towards the claws, +z up; the default sits on the shell's top, 3 cm above the base origin).
 
-    The base's mass, centre of mass and inertia change as for a rigid point mass attached:
+    The base's mass (and the subtree masses above it), centre of mass and inertia change as for
+    a rigid point mass attached:
     mass adds, the centre of mass moves to the mass-weighted mean, and the inertia about the
     new centre of mass adds both parts' parallel-axis terms. The inertia is kept in the base's
     principal frame (``body_iquat`` unchanged) and its products of inertia in that frame are
@@ -71,6 +72,8 @@ class Payload(Scenario):
         inertia = inertia + _point_inertia(m0, c0 - com, xp) + _point_inertia(mp, p - com, xp)
         principal = xp.diagonal(rot.T @ inertia @ rot)
         fields.at_set("body_mass", b, total)
+        # Subtree masses are compile-time sums: keep them consistent (subtree centres of mass).
+        fields.at_add("body_subtreemass", list(robot.base_chain), mp)
         fields.at_set("body_ipos", b, com)
         fields.at_set("body_inertia", b, principal)
 

@@ -157,6 +157,8 @@ class RobotIndex:
     """
 
     base_body: int
+    #: The base and its ancestors up to the world (whose subtree masses a payload changes).
+    base_chain: tuple[int, ...]
     floor_geoms: tuple[int, ...]
     robot_geoms: tuple[int, ...]
     feet: dict[str, int]
@@ -197,8 +199,12 @@ class RobotIndex:
                 mujoco.mjtObj.mjOBJ_SITE
             ):
                 sites.append(int(m.eq_obj1id[e]))
+        chain = [base]
+        while chain[-1] != 0:
+            chain.append(int(m.body_parentid[chain[-1]]))
         return cls(
             base_body=base,
+            base_chain=tuple(chain),
             floor_geoms=floor,
             robot_geoms=robot,
             feet=dict(sorted(feet.items())),
