@@ -123,6 +123,7 @@ MIRRORED_FIELDS: frozenset[str] = frozenset(
         "body_mass",
         "body_ipos",
         "body_inertia",
+        "body_subtreemass",  # derived from body_mass, which is mirrored
         "geom_margin",
         "actuator_gainprm",
         "actuator_forcerange",
