@@ -373,6 +373,9 @@ class BulletReplayEnv(ReplayEnv):
         states = p.getJointStates(sim.robot, self._joint_ids, physicsClientId=cid)
         q[self._qadr] = [s[0] for s in states]
         self.data.qvel[self._dadr] = [s[1] for s in states]
+        # Poses of every body from these joints, so that what reads MjData (the renderer of
+        # evaluation.video, a site or contact query) sees PyBullet's robot.
+        mujoco.mj_kinematics(self.model, self.data)
 
     def _advance(self) -> bool:
         self.sim.step(self.data.ctrl, self.substeps)

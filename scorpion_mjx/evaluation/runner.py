@@ -357,7 +357,9 @@ def run_evaluation(
                 files += _plots(b_rollouts, out, margin_cm, cfg, "heading", "baseline_")
         report["plots"] = files
         if video:
-            report["video"] = _video(rollouts, results, controller, cfg, model_path, out)
+            report["video"] = _video(
+                rollouts, results, controller, cfg, model_path, out, engine, bullet_settings
+            )
     report["wall_time_s"] = time.perf_counter() - t_start
     if out is not None:
         write_json_atomic(report, out / REPORT_NAME)
@@ -452,7 +454,9 @@ def _plots(rollouts, out, margin_cm, cfg, title, prefix) -> list[str]:
     return files
 
 
-def _video(rollouts, results, controller, cfg, model_path, out) -> str:
+def _video(
+    rollouts, results, controller, cfg, model_path, out, engine="mujoco", bullet_settings=None
+) -> str:
     from scorpion_mjx.evaluation import video
 
     if "random-starts" in rollouts:
@@ -471,6 +475,8 @@ def _video(rollouts, results, controller, cfg, model_path, out) -> str:
             row["start_yaw_rad"],
             targets,
             out / name,
+            engine=engine if engine in protocols.STEPPED_ENGINES else "mujoco",
+            bullet_settings=bullet_settings,
         )
     except RuntimeError as exc:
         raise EvaluationError(str(exc)) from exc

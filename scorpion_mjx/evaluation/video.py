@@ -141,8 +141,11 @@ def record_run(
     max_frames: int = 250,
     scenario: Any = None,
     still_path: Path | None = None,
+    engine: str = "mujoco",
+    bullet_settings: Any = None,
 ) -> Path:
-    """Replay one run in C MuJoCo and render it.
+    """Replay one run in C MuJoCo (or PyBullet, ``engine="pybullet"``: its state is mirrored
+    into the env's MjData, which MuJoCo's renderer draws) and render it.
 
     A frame every ``stride`` control steps, with the stride chosen so that at most
     ``max_frames`` frames are rendered (software GL takes ~0.1 s a frame): a 1000-step run
@@ -153,9 +156,10 @@ def record_run(
     stride = max(1, -(-len(targets_cm) // max_frames))
     import mujoco
 
-    from scorpion_mjx.replay import BASE_BODY, ReplayEnv
+    from scorpion_mjx.evaluation.protocols import make_replay_env
+    from scorpion_mjx.replay import BASE_BODY
 
-    env = ReplayEnv(model_path, cfg, scenario=scenario)
+    env = make_replay_env(engine, model_path, cfg, scenario, bullet_settings)
     renderer = make_renderer(env.model, width, height)
     cam = tracking_camera(mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, BASE_BODY))
     frames = []
@@ -177,6 +181,7 @@ def record_run(
                 break
     finally:
         renderer.close()
+        getattr(env, "close", lambda: None)()
     if still_path is not None:
         import imageio.v2 as imageio
 
