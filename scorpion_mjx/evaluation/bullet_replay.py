@@ -466,3 +466,76 @@ def gait_check(env: ReplayEnv, seconds: float = 10.0, settle_s: float = 1.0) -> 
             "completed": n == steps,
         }
     return out
+
+
+#: Solver settings compared by :func:`settings_sweep` (docs/evaluation_scenarios.md).
+SWEEP: dict[str, BulletSettings] = {
+    "paper": BulletSettings(),
+    "loop force 100 kN": BulletSettings(loop_max_force_n=1e5),
+    "erp 0.8": BulletSettings(erp=0.8),
+    "300 iterations": BulletSettings(solver_iterations=300),
+    "2 sub-steps": BulletSettings(sub_steps=2),
+    "4 sub-steps": BulletSettings(sub_steps=4),
+    "inner 3": BulletSettings(non_contact_inner_iterations=3),
+    "tight (inner 3, erp 0.8)": SETTINGS["tight"],
+    "inner 10": BulletSettings(non_contact_inner_iterations=10),
+}
+
+
+def settings_sweep(
+    settings: dict[str, BulletSettings] | None = None,
+    seconds: float = 10.0,
+    model_path: str | os.PathLike | None = None,
+) -> dict[str, Any]:
+    """:func:`gait_check` under each of ``settings`` (default :data:`SWEEP`) and in C MuJoCo,
+    with the CPU time (``time.process_time``, so a busy machine does not skew it) per
+    simulated second."""
+    import time
+
+    out: dict[str, Any] = {}
+    envs: dict[str, Any] = {"C MuJoCo": lambda: ReplayEnv(model_path)}
+    for name, s in (settings or SWEEP).items():
+        envs[name] = lambda s=s: BulletReplayEnv(model_path, settings=s)
+    for name, make in envs.items():
+        env = make()
+        try:
+            c0 = time.process_time()
+            res = gait_check(env, seconds)
+            res["cpu_s_per_sim_s"] = (time.process_time() - c0) / (2 * seconds)
+            if isinstance(env, BulletReplayEnv):
+                res["settings"] = dataclasses.asdict(env.settings)
+            out[name] = res
+        finally:
+            getattr(env, "close", lambda: None)()
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m scorpion_mjx.evaluation.bullet_replay [--seconds S] [--out FILE.json]``:
+    the solver-settings sweep (walk and turn in place; speed, yaw rate, loop gap, CPU time)."""
+    import argparse
+    import json
+
+    ap = argparse.ArgumentParser(prog="python -m scorpion_mjx.evaluation.bullet_replay")
+    ap.add_argument("--seconds", type=float, default=10.0, help="seconds per gait (default 10)")
+    ap.add_argument("--out", default=None, help="write the results to this JSON file")
+    a = ap.parse_args(argv)
+    if not a.seconds > 0:
+        ap.error("--seconds must be > 0")
+    res = settings_sweep(seconds=a.seconds)
+    print(f"{'':26} {'walk cm/s':>9} {'gap mm':>7} {'turn rad/s':>10} {'gap mm':>7} {'CPU':>6}")
+    for name, r in res.items():
+        w, t = r["walk"], r["turn"]
+        print(
+            f"{name:26} {w['speed_cm_s']:9.2f} {w['loop_gap_max_mm']:7.2f} "
+            f"{t['yaw_rate_rad_s']:10.3f} {t['loop_gap_max_mm']:7.2f} {r['cpu_s_per_sim_s']:6.2f}"
+        )
+    if a.out:
+        with open(a.out, "w") as fh:
+            json.dump(res, fh, indent=2)
+            fh.write("\n")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
