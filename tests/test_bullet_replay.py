@@ -190,17 +190,14 @@ def test_a_field_pybullet_does_not_mirror_is_a_clear_error(monkeypatch):
         bullet_env(scenarios.Friction(mu=0.5))
 
 
-def test_gait_check_runs_in_both_engines():
-    from scorpion_mjx.evaluation.bullet_replay import gait_check
-    from scorpion_mjx.replay import ReplayEnv
+def test_settings_sweep_runs_the_gait_check_in_both_engines():
+    from scorpion_mjx.evaluation.bullet_replay import BulletSettings, settings_sweep
 
-    env = bullet_env()
-    try:
-        b = gait_check(env, seconds=0.6, settle_s=0.2)
-    finally:
-        env.close()
-    m = gait_check(ReplayEnv(), seconds=0.6, settle_s=0.2)
-    for res in (b, m):
-        assert res["walk"]["speed_cm_s"] > 2.0 and res["walk"]["completed"]
-        assert res["turn"]["yaw_rate_rad_s"] > 0.1  # left back, right forward: turns left
-        assert 0 < res["walk"]["loop_gap_max_mm"] < 10
+    res = settings_sweep({"paper": BulletSettings()}, seconds=0.6)
+    assert list(res) == ["C MuJoCo", "paper"]
+    assert res["paper"]["settings"]["solver_iterations"] == 100
+    for r in res.values():
+        assert r["walk"]["speed_cm_s"] > 2.0 and r["walk"]["completed"]
+        assert r["turn"]["yaw_rate_rad_s"] > 0.1  # left back, right forward: turns left
+        assert 0 < r["walk"]["loop_gap_max_mm"] < 10
+        assert r["cpu_s_per_sim_s"] > 0
