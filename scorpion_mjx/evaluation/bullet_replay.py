@@ -434,12 +434,12 @@ def mujoco_loop_gaps(env: ReplayEnv) -> float:
 
 def gait_check(env: ReplayEnv, seconds: float = 10.0, settle_s: float = 1.0) -> dict[str, Any]:
     """Walk straight and turn in place at full command from the origin, heading +x: speed
-    (cm/s), yaw rate (rad/s, after ``settle_s``) and the largest loop gap (mm) of each gait.
+    (cm/s), yaw rate (rad/s, after ``settle_s`` or the first third) and the largest loop gap (mm) of each gait.
 
     Runs on a ``ReplayEnv`` (C MuJoCo) or a ``BulletReplayEnv`` alike, so the two engines
     are compared on the same commands."""
     steps = int(round(seconds / env.cfg.control_dt))
-    settle = int(round(settle_s / env.cfg.control_dt))
+    settle = min(int(round(settle_s / env.cfg.control_dt)), steps // 3)
     out: dict[str, Any] = {"seconds": seconds}
     for gait, action in GAITS.items():
         env.reset(start_xy_cm=(0.0, 0.0), yaw=0.0)
