@@ -28,7 +28,7 @@ def library_versions() -> dict[str, str]:
     import scorpion_mjx
 
     out = {"scorpion_mjx": scorpion_mjx.__version__}
-    for name in ("brax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
+    for name in ("brax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy", "warp-lang"):
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:

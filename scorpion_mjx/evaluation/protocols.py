@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import os
 from collections.abc import Callable
+from concurrent.futures import Executor
 from typing import Any
 
 import numpy as np
@@ -125,6 +126,7 @@ def simulate_mujoco(
     progress: bool = True,
     desc: str = "runs",
     workers: int | None = None,
+    executor: Executor | None = None,
 ) -> Rollout:
     """Run every start in C MuJoCo (``ReplayEnv``), spread over ``workers`` processes.
 
@@ -132,6 +134,10 @@ def simulate_mujoco(
     kept), so the result does not depend on ``workers``. With ``workers > 1`` the controller
     is pickled to ``spawn``-ed processes (a ``Policy`` or ``HeadingController`` can be) and
     must be stateless; a controller that cannot be pickled runs in this process.
+
+    ``executor``: a process pool of the caller's to run the starts in, instead of one started
+    (and stopped) for this call: a caller that evaluates many policies, as training's
+    criterion check does, pays the workers' start-up and model loading once.
     """
     import pickle
     import time
@@ -143,6 +149,8 @@ def simulate_mujoco(
     t0 = time.perf_counter()
     n, steps = len(starts_xy_cm), len(targets_cm)
     workers = default_workers(n, steps) if workers is None else max(1, min(int(workers), n))
+    if executor is not None:
+        workers = max(workers, 2)  # the caller's pool decides how many run at once
     ReplayEnv(model_path, cfg)  # a bad model fails here, not in a worker
     if workers > 1:
         try:
@@ -174,12 +182,17 @@ def simulate_mujoco(
                     ),
                 )
         else:
+            import contextlib
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor, as_completed
 
-            # spawn, not fork: the parent may hold JAX / XLA threads (training calls this).
-            ctx = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            if executor is None:
+                # spawn, not fork: the parent may hold JAX / XLA threads (training calls this).
+                ctx = multiprocessing.get_context("spawn")
+                pool_cm = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+            else:
+                pool_cm = contextlib.nullcontext(executor)
+            with pool_cm as pool:
                 futures = {
                     pool.submit(
                         _replay_run,
@@ -212,6 +225,7 @@ def simulate(
     progress: bool = True,
     desc: str = "runs",
     workers: int | None = None,
+    executor: Executor | None = None,
 ) -> Rollout:
     if engine == "mujoco":
         return simulate_mujoco(
@@ -224,6 +238,7 @@ def simulate(
             progress,
             desc,
             workers,
+            executor,
         )
     if engine == "mjx":
         from scorpion_mjx.evaluation.mjx_engine import simulate_mjx
@@ -262,12 +277,25 @@ def random_starts(
     target_cm: tuple[float, float] = (0.0, 0.0),
     progress: bool = True,
     workers: int | None = None,
+    executor: Executor | None = None,
 ) -> tuple[dict[str, Any], Rollout]:
-    """The paper's failure-rate protocol. Returns (result dict, rollout)."""
+    """The paper's failure-rate protocol. Returns (result dict, rollout).
+
+    ``executor``: a process pool to run the C MuJoCo starts in (see ``simulate_mujoco``)."""
     xy0, yaw0 = draw_starts(runs, seed, cfg)
     targets = np.tile(np.asarray(target_cm, dtype=np.float64), (steps, 1))
     roll = simulate(
-        engine, model_path, cfg, controller, xy0, yaw0, targets, progress, "random-starts", workers
+        engine,
+        model_path,
+        cfg,
+        controller,
+        xy0,
+        yaw0,
+        targets,
+        progress,
+        "random-starts",
+        workers,
+        executor,
     )
     rows = _rows(roll, xy0, yaw0)
     for row, d, xy in zip(rows, roll.dist_cm, roll.xy_cm, strict=True):

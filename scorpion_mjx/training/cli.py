@@ -53,6 +53,15 @@ HELP = {
     "max_grad_norm": "global gradient-norm clip ('none' to disable)",
     "bootstrap_on_timeout": "bootstrap the value at time-limit ends",
     "deterministic_eval": "evaluate the deterministic policy (tanh of the mean)",
+    "run_evals": "run Brax's MJX evals at each eval interval (off: checkpoints and training "
+    "metrics only)",
+    "criterion_check": "check each checkpoint with the paper's protocol (25 starts, C MuJoCo, "
+    "the sweep's selection seed) on the host CPU while training goes on",
+    "stop_at_criterion": "end the run at the first checkpoint that meets the criterion",
+    "criterion_workers": "worker processes of the criterion check ('none' = half the cores, "
+    "at most 8)",
+    "compile_cache": "JAX persistent compilation cache: auto (~/.cache/scorpion_mjx/jax), off, "
+    "or a directory",
     "policy_hidden_sizes": "policy MLP hidden sizes, comma-separated (paper: 128,64)",
     "value_hidden_sizes": "value MLP hidden sizes, comma-separated (paper: 128,64)",
     "activation": "hidden-layer activation (paper: tanh)",

@@ -107,6 +107,23 @@ class TrainConfig:
     max_grad_norm: float | None = 1.0
     bootstrap_on_timeout: bool = False
     deterministic_eval: bool = True
+    #: Brax's own evals at each eval interval (``num_eval_envs`` MJX episodes on the
+    #: accelerator). Off, every interval still writes a checkpoint (and logs training
+    #: metrics), and the run learns of the criterion from ``criterion_check`` instead.
+    run_evals: bool = True
+    # --- the paper's criterion during training ------------------------------------------
+    #: Check each checkpoint with the paper's protocol (25 random starts x 1000 steps, C
+    #: MuJoCo, the sweep's selection seed) in worker processes on the host's CPU cores while
+    #: training goes on (training/criterion.py); results in RUN_DIR/criterion/.
+    criterion_check: bool = False
+    #: End the run at the first checkpoint that meets the criterion (needs criterion_check);
+    #: that checkpoint becomes the run's policy.npz.
+    stop_at_criterion: bool = False
+    #: Worker processes of the criterion check (None = half the usable cores, at most 8).
+    criterion_workers: int | None = None
+    #: JAX persistent compilation cache: "auto" (``~/.cache/scorpion_mjx/jax``, see
+    #: training/compile_cache.py), "off", or a directory.
+    compile_cache: str = "auto"
     # --- networks -------------------------------------------------------------------------
     policy_hidden_sizes: tuple[int, ...] = (128, 64)
     value_hidden_sizes: tuple[int, ...] = (128, 64)
@@ -210,6 +227,14 @@ class TrainConfig:
             errs.append(f"max_wall_s={self.max_wall_s} must be positive (or None)")
         if self.max_devices is not None and self.max_devices <= 0:
             errs.append("max_devices must be positive")
+        if self.stop_at_criterion and not self.criterion_check:
+            errs.append("stop_at_criterion needs criterion_check (--criterion-check)")
+        if self.criterion_check and self.env != "scorpion":
+            errs.append(
+                f"criterion_check needs env=scorpion (the paper's protocol), got {self.env}"
+            )
+        if self.criterion_workers is not None and self.criterion_workers <= 0:
+            errs.append("criterion_workers must be positive (or None)")
         if errs:
             raise ValueError("invalid training config:\n  " + "\n  ".join(errs))
 

@@ -60,6 +60,11 @@ class WallBudgetReached(StopTraining):
     """Raised at an eval when ``max_wall_s`` would be overrun; the run ends as if finished."""
 
 
+class CriterionReached(WallBudgetReached):
+    """Raised at an eval once a checkpoint met the paper's criterion (``stop_at_criterion``);
+    the run ends as if finished, with that checkpoint as its policy."""
+
+
 # ----------------------------------------------------------------------------------------
 # environment
 # ----------------------------------------------------------------------------------------
@@ -82,7 +87,7 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
             "scorpion_mjx.envs is not available (the scorpion env); use --env pointmass to "
             f"exercise the training stack without it ({exc})"
         ) from exc
-    env_cfg = EnvConfig.from_dict(cfg.env_config) if cfg.env_config else EnvConfig()
+    env_cfg = EnvConfig.from_dict(resolved_env_config(cfg))
     if env_cfg.mjx_impl == "warp" and "warp_worlds" not in (cfg.env_config or {}):
         # Warp's contact buffer is shared by the batch: size it for the larger of the
         # training and evaluation batches.
@@ -230,16 +235,39 @@ def device_info() -> dict[str, Any]:
     }
 
 
+def mjx_impl_choice(cfg: TrainConfig) -> tuple[str, str]:
+    """(MJX implementation, why) a scorpion run on the MJX backend steps (impl_choice.py)."""
+    import jax
+
+    from scorpion_mjx.training.impl_choice import choose_mjx_impl
+
+    n_dev = jax.local_device_count()
+    if cfg.max_devices:
+        n_dev = min(n_dev, cfg.max_devices)
+    return choose_mjx_impl(
+        cfg.env_config,
+        platform=jax.default_backend(),
+        device_count=n_dev * jax.process_count(),
+    )
+
+
+def resolved_env_config(cfg: TrainConfig) -> dict[str, Any]:
+    """``cfg.env_config`` with the MJX implementation filled in where the config leaves it."""
+    env_config = dict(cfg.env_config or {})
+    if cfg.env == "scorpion" and cfg.backend == "mjx" and "mjx_impl" not in env_config:
+        env_config["mjx_impl"] = mjx_impl_choice(cfg)[0]
+    return env_config
+
+
 def describe_physics(cfg: TrainConfig) -> str:
     """The env and physics a run steps, as its log's devices line states them.
 
-    On the MJX backend the implementation (JAX or MuJoCo Warp) is named too: it is what a log
-    reader compares runs by, and it lives in ``env_config`` where the preset name hides it."""
+    On the MJX backend the implementation (JAX or MuJoCo Warp) is named too, with why it was
+    chosen: it is what a log reader compares runs by, and the preset name hides it."""
     text = f"env={cfg.env} backend={cfg.backend}"
     if cfg.env == "scorpion" and cfg.backend == "mjx":
-        from scorpion_mjx.envs.config import EnvConfig
-
-        text += f" mjx_impl={EnvConfig.from_dict(cfg.env_config or {}).mjx_impl}"
+        impl, why = mjx_impl_choice(cfg)
+        text += f" mjx_impl={impl} ({why})"
     return text
 
 
@@ -312,13 +340,15 @@ def run_training(
     from brax.training.networks import ACTIVATION
 
     from scorpion_mjx.export import library_versions, policy_from_params
-    from scorpion_mjx.training import brax_compat
+    from scorpion_mjx.training import brax_compat, compile_cache
     from scorpion_mjx.training.checkpoints import (
         CHECKPOINTS_SUBDIR,
         CheckpointError,
         resolve_checkpoint,
         save_checkpoint,
     )
+    from scorpion_mjx.training.compile_log import FIRST_EPOCH_END, TRAINING_START, CompileLog
+    from scorpion_mjx.training.criterion import CriterionWatcher, process_age_s
     from scorpion_mjx.training.progress import CompileTimer, ProgressLogger, plot_learning_curve
 
     brax_compat.apply()
@@ -328,6 +358,7 @@ def run_training(
         print(msg, file=stream, flush=True)
 
     t_start = time.monotonic()
+    cache_dir, cache_why = compile_cache.enable(cfg.compile_cache)
     n_dev = jax.local_device_count()
     if cfg.max_devices:
         n_dev = min(n_dev, cfg.max_devices)
@@ -391,10 +422,18 @@ def run_training(
         "argv": sys.argv,
         "created": datetime.now().isoformat(timespec="seconds"),
         "resumed_from_step": offset or None,
+        "compile_cache": str(cache_dir) if cache_dir else None,
     }
+    if cfg.env == "scorpion" and cfg.backend == "mjx":
+        impl, why = mjx_impl_choice(cfg)
+        record["mjx_impl"] = {"impl": impl, "why": why}
     (run_dir / CONFIG_NAME).write_text(json.dumps(record, indent=2, default=str))
     dev = record["devices"]
     log(f"run dir: {run_dir}")
+    log(
+        "compilation cache: "
+        + (f"{cache_dir} ({cache_why}; --compile-cache off to disable)" if cache_dir else cache_why)
+    )
     log(
         f"devices: {n_dev} x {dev['platform']} ({', '.join(sorted(set(dev['devices'])))}); "
         + describe_physics(cfg)
@@ -433,6 +472,37 @@ def run_training(
     }
     ckpt_root = run_dir / CHECKPOINTS_SUBDIR
 
+    def to_policy(params: Any, step: int) -> Any:
+        """The run's NumPy policy of ``params`` (the final export and the criterion check)."""
+        return policy_from_params(
+            params,
+            activation=cfg.activation,
+            normalize_observations=cfg.normalize_observations,
+            task_config=task.to_dict(),
+            env_steps=step,
+            extra_metadata={
+                "seed": cfg.seed,
+                "run_dir": str(run_dir),
+                "preset": cfg.preset,
+                "env": cfg.env,
+                "backend": cfg.backend,
+            },
+        )
+
+    watcher = None
+    if cfg.criterion_check and proc_id == 0:
+        watcher = CriterionWatcher(
+            run_dir, task, to_policy, model_path=cfg.model_path, workers=cfg.criterion_workers,
+            log=log,
+        )  # fmt: skip
+        log(
+            f"criterion check: each checkpoint, {watcher.spec.runs} random starts x "
+            f"{watcher.spec.steps} steps on seed {watcher.seed} in C MuJoCo, {watcher.workers} "
+            "worker processes"
+            + ("; the run stops at the first that meets it" if cfg.stop_at_criterion else "")
+        )
+    timing_marks: dict[str, float] = {}
+
     timer = CompileTimer()
     logger = ProgressLogger(
         run_dir,
@@ -444,19 +514,35 @@ def run_training(
     )
     last_saved = {"step": offset}
 
+    compile_log = CompileLog()
+
     def policy_params_fn(step, make_policy, params):
         del make_policy
         if step <= 0:
+            compile_log.mark(TRAINING_START)
             return
+        compile_log.mark(FIRST_EPOCH_END)
         logger.mark_epoch_end()
         gstep = offset + int(step)
-        save_checkpoint(ckpt_root, gstep, params, network_config, ckpt_meta)
+        timing_marks.setdefault("first_epoch_end_process_s", process_age_s())
+        save_checkpoint(
+            ckpt_root, gstep, params, network_config, {**ckpt_meta, "process_s": process_age_s()}
+        )
         last_saved["step"] = gstep
+        if watcher is not None:
+            watcher.offer(gstep, params)
 
     def progress_fn(step, metrics):
         row = logger(step, dict(metrics))
         if on_eval is not None:
             on_eval(offset + int(step), row, metrics)
+        if watcher is not None and watcher.hit is not None and cfg.stop_at_criterion:
+            hit = watcher.hit
+            raise CriterionReached(
+                f"checkpoint {hit['step']:,} met the criterion ({hit['converged']}/"
+                f"{hit['runs']} on seed {watcher.seed}), written {hit['process_s']:.1f}s after "
+                "the process started"
+            )
         if cfg.max_wall_s is not None and int(step) > 0:
             next_s = logger.estimate_s(per_eval, 1)  # one more interval and its eval
             used = time.monotonic() - t_start
@@ -467,6 +553,7 @@ def run_training(
                 )
 
     result_params, stopped = None, False
+    final_policy_step = None
     if intervals_left == 0:
         log(f"nothing to train: {offset:,} env steps done, target {cfg.num_timesteps:,}")
         result_params = restore_params
@@ -500,10 +587,15 @@ def run_training(
             progress_fn=progress_fn,
             policy_params_fn=policy_params_fn,
             restore_params=restore_params,
+            run_evals=cfg.run_evals,
         )
         try:
-            with timer:
+            with timer, compile_log:
                 _, result_params, _ = ppo.train(**train_kwargs)
+        except CriterionReached as exc:
+            log(f"ending at {last_saved['step']:,} env steps: {exc}")
+            result_params = resolve_checkpoint(ckpt_root / f"{watcher.hit['step']:012d}").params
+            final_policy_step = watcher.hit["step"]
         except WallBudgetReached as exc:
             # A planned end: finish like a completed run (export, evaluation).
             log(f"ending at {last_saved['step']:,} env steps: {exc}")
@@ -516,10 +608,18 @@ def run_training(
             )
         finally:
             logger.close()
+            log(compile_log.describe())
+            compile_log.write(run_dir / "compile_log.json")
 
+    if watcher is not None:
+        if watcher.hit is None and not stopped:
+            # the last checkpoint's check may still be running: give it a minute
+            watcher.wait_idle(timeout=60)
+        watcher.close()
     wall = time.monotonic() - t_start
     timings = {
         "wall_s": wall,
+        "process_s": process_age_s(),
         "compile_s": timer.total_s,
         "first_eval_s": logger.first_call_s or 0.0,
         "train_s": logger.train_s,
@@ -543,21 +643,19 @@ def run_training(
             result_params = resolve_checkpoint(run_dir).params
         except CheckpointError:
             result_params = None
+    if watcher is not None:
+        hit = watcher.hit
+        timings["time_to_criterion_s"] = hit["process_s"] if hit else None
+        timings["env_steps_to_criterion"] = hit["step"] if hit else None
+        if hit:
+            log(
+                f"criterion met by the checkpoint at {hit['step']:,} env steps, "
+                f"{hit['process_s']:.1f}s after the process started"
+            )
+        else:
+            log("criterion not met by any checkpoint checked")
     if result_params is not None:
-        policy = policy_from_params(
-            result_params,
-            activation=cfg.activation,
-            normalize_observations=cfg.normalize_observations,
-            task_config=task.to_dict(),
-            env_steps=final_step,
-            extra_metadata={
-                "seed": cfg.seed,
-                "run_dir": str(run_dir),
-                "preset": cfg.preset,
-                "env": cfg.env,
-                "backend": cfg.backend,
-            },
-        )
+        policy = to_policy(result_params, final_policy_step or final_step)
         policy_path = run_dir / POLICY_NAME
         policy.save(policy_path)
         log(f"policy: {policy_path}")
