@@ -149,3 +149,14 @@ def test_progress_rows_survive_a_line_cut_off_by_a_killed_run(tmp_path):
     assert rows[2]["wall_s"] is None and rows[2]["final_distance_cm"] is None
     by_step = _progress_rows(tmp_path)
     assert by_step[1000]["wall_s"] == 12.5 and "wall_s" not in by_step[2000]
+
+
+def test_every_report_seed_gives_each_checkpoint_its_unseen_seed_counts(run_dir):
+    """``--every-report-seed``: a curve on unseen starts, for runs that never meet it."""
+    res = sweep_run(run_dir, criterion=3, every_report_seed=True, **SMALL)  # 3 of 2: never
+    assert not res["criterion_met"]
+    for entry in res["checkpoints"]:
+        assert [r["seed"] for r in entry["report"]] == [2, 3]
+        assert all(r["runs"] == 2 for r in entry["report"])
+    again = sweep_run(run_dir, criterion=3, every_report_seed=True, **SMALL)  # reused
+    assert [e["report"] for e in again["checkpoints"]] == [e["report"] for e in res["checkpoints"]]

@@ -69,6 +69,10 @@ def load(paths: Iterable[str | os.PathLike]) -> list[dict[str, Any]]:
 
 def validate_record(rec: dict[str, Any]) -> list[str]:
     """Problems with one record (empty if it matches the schema)."""
+    if rec.get("engine") == "train":  # a training run's time to criterion
+        from scorpion_mjx.training.record import validate
+
+        return validate(rec)
     errs = []
     for key, typ in REQUIRED.items():
         if key not in rec:
@@ -427,10 +431,45 @@ The full step is timed apart, without events.
 """
 
 
+TRAIN_INTRO = """\
+## Time to the paper's criterion (training runs)
+
+Wall time from the training process's start (interpreter start-up, imports, compile included)
+to the first checkpoint that converges in >= 24 of 25 random starts on the sweep's selection
+seed (C MuJoCo replay, 1000 steps, 5 cm margin), and the same checkpoint's converged runs on two
+unseen report seeds. *cache*: whether the JAX and MuJoCo Warp compilation caches were empty
+(cold) or held this configuration's programs (warm). Records: `python -m
+scorpion_mjx.training.record RUN_DIR... --cache cold|warm --out docs/benchmarks/<file>.json`
+after `python -m scorpion_mjx.evaluation.sweep RUN_DIR`.
+"""
+
+
+def train_table(records: list[dict[str, Any]]) -> str:
+    """Markdown rows of train records, oldest first."""
+    head = (
+        "| date | device | preset | impl | seed | cache | time to criterion | compile s | "
+        "env steps | unseen seeds | file |"
+    )
+    lines = [head, "|" + "---|" * 11]
+    for r in sorted(records, key=lambda r: (str(r.get("timestamp")), r.get("seed") or 0)):
+        t = r.get("time_to_criterion_s")
+        unseen = r.get("converged_unseen") or []
+        lines.append(
+            f"| {str(r.get('timestamp', ''))[:10]} | {r.get('device')} | {r.get('preset')} | "
+            f"{r.get('impl')} | {r.get('seed')} | {r.get('cache')} | "
+            + (f"{t:.0f} s" if isinstance(t, int | float) else "not met")
+            + f" | {_secs(r.get('compile_s'))} | "
+            + (f"{r['env_steps']:,}" if r.get("env_steps") else "-")
+            + f" | {' + '.join(f'{c}/25' for c in unseen)} | {r.get('source', '?')} |"
+        )
+    return "\n".join(lines)
+
+
 def render_markdown(
     records: list[dict[str, Any]],
     plot_rel: str | None = "images/bench_steps_per_s.png",
     stage_records: list[dict[str, Any]] | None = None,
+    train_records: list[dict[str, Any]] | None = None,
 ) -> str:
     engine_table = "\n".join(
         ["| engine | what is timed |", "|---|---|"] + [f"| {a} | {b} |" for a, b in ENGINE_NOTES]
@@ -514,6 +553,9 @@ def render_markdown(
 
         parts.append(WARP_STAGES_INTRO)
         parts.append(ws.markdown(warp_stages) + "\n")
+    if train_records:
+        parts.append(TRAIN_INTRO)
+        parts.append(train_table(train_records) + "\n")
     return "\n".join(parts).rstrip() + "\n"
 
 
@@ -523,13 +565,15 @@ def render_docs(
     plot_path: str | os.PathLike = PLOT_PATH,
     stages_glob: str = STAGES_GLOB,
 ) -> tuple[Path, Path | None]:
-    records = label_versions(load(paths))
+    loaded = load(paths)
+    train_records = [r for r in loaded if r.get("engine") == "train"]
+    records = label_versions([r for r in loaded if r.get("engine") != "train"])
     stage_records = [json.loads(Path(p).read_text()) for p in sorted(glob.glob(stages_glob))]
     docs_path, plot_path = Path(docs_path), Path(plot_path)
     png = plot(records, plot_path)
     rel = os.path.relpath(plot_path, docs_path.parent) if png else None
     docs_path.parent.mkdir(parents=True, exist_ok=True)
-    docs_path.write_text(render_markdown(records, rel, stage_records))
+    docs_path.write_text(render_markdown(records, rel, stage_records, train_records))
     return docs_path, png
 
 
@@ -562,7 +606,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(records)} records in {len(files)} files, {bad} problems")
         return 1 if bad else 0
     if args.table:
-        print(format_table(label_versions(records)))
+        print(format_table(label_versions([r for r in records if r.get("engine") != "train"])))
     docs, png = render_docs(files, args.docs, args.plot)
     print(f"wrote {docs}" + (f" and {png}" if png else ""))
     return 0

@@ -122,6 +122,7 @@ def sweep_run(
     stop_at_criterion: bool = False,
     min_step: int = 1,
     fresh: bool = False,
+    every_report_seed: bool = False,
     log: Any = print,
 ) -> dict[str, Any]:
     """Evaluate the run's checkpoints (oldest first); return and write the sweep's results.
@@ -129,6 +130,9 @@ def sweep_run(
     Checkpoints an earlier sweep of the run evaluated under the same protocol are taken from
     its ``sweep.json`` (``fresh=True`` evaluates all again); ``min_step`` skips evaluating
     earlier checkpoints, but earlier results already in ``sweep.json`` still count.
+    ``every_report_seed`` also evaluates every checkpoint on the report seeds (each entry's
+    ``report``): converged runs over env steps on starts neither training nor the selection
+    saw, for a curve of a run that never meets the criterion (3x the evaluations).
     """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
@@ -178,6 +182,12 @@ def sweep_run(
                 "train_eval_final_distance_cm": row.get("final_distance_cm"),
                 "select": summarize_report(rep),
             }
+        if every_report_seed and "report" not in entry:
+            policy_file = out_dir / f"policy_{step:012d}.npz"
+            entry["report"] = [
+                summarize_report(run_evaluation(str(policy_file), seed=s, **common))
+                for s in report_seeds
+            ]
         entries.append(entry)
         sel = entry["select"]
         hit = sel["converged"] >= criterion
@@ -186,6 +196,12 @@ def sweep_run(
             f"{sel['converged']:>2}/{sel['runs']} converged, mean final "
             f"{sel['mean_final_error_cm']:6.2f} cm"
             + (" (earlier sweep)" if reused else "")
+            + (
+                "; report seeds "
+                + ", ".join(f"{r['converged']}/{r['runs']}" for r in entry["report"])
+                if "report" in entry
+                else ""
+            )
             + ("  <- criterion" if hit else "")
         )
         if hit and stop_at_criterion:
@@ -269,6 +285,10 @@ def main(argv: list[str] | None = None) -> int:
         "--fresh", action="store_true",
         help="evaluate every checkpoint again instead of reusing sweep.json's results",
     )  # fmt: skip
+    ap.add_argument(
+        "--every-report-seed", action="store_true",
+        help="also evaluate every checkpoint on the report seeds (a curve on unseen starts)",
+    )  # fmt: skip
     args = ap.parse_args(argv)
     from scorpion_mjx.training.checkpoints import CheckpointError
 
@@ -286,6 +306,7 @@ def main(argv: list[str] | None = None) -> int:
             stop_at_criterion=args.stop_at_criterion,
             min_step=args.min_step,
             fresh=args.fresh,
+            every_report_seed=args.every_report_seed,
         )
     except (CheckpointError, ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
