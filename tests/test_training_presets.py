@@ -200,9 +200,12 @@ def test_the_log_names_the_mjx_implementation_a_run_steps():
     from scorpion_mjx.training.runner import describe_physics
 
     smoke = get_preset("smoke")
-    assert describe_physics(smoke.replace(backend="mjx")) == "env=scorpion backend=mjx mjx_impl=jax"
+    # on this CPU the JAX implementation, and the line says why (impl_choice.py)
+    assert describe_physics(smoke.replace(backend="mjx")).startswith(
+        "env=scorpion backend=mjx mjx_impl=jax (MuJoCo Warp is the default only on a CUDA GPU"
+    )
     warp = smoke.replace(backend="mjx", env_config={"mjx_impl": "warp"})
-    assert describe_physics(warp).endswith("mjx_impl=warp")
+    assert describe_physics(warp).endswith("mjx_impl=warp (set in env_config)")
     assert describe_physics(smoke) == "env=scorpion backend=mujoco"
     assert describe_physics(smoke.replace(env="pointmass", backend="mjx")) == (
         "env=pointmass backend=mjx"

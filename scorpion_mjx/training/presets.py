@@ -250,9 +250,15 @@ PRESETS: dict[str, TrainConfig] = {
         task={"observation": "heading_frame"},
         batch_size=256,
         num_minibatches=32,
-        # 78 updates in 6 eval intervals of 2.13M env steps, as measured (module docstring).
-        num_timesteps=12_779_520,
-        num_evals=7,
+        # Checkpoints every 4 updates (655,360 env steps, ~3 s on one H100 with MuJoCo Warp),
+        # each checked against the paper's criterion in C MuJoCo on the host's CPU cores while
+        # training goes on; the run stops at the first that meets it. Brax's own MJX evals
+        # (a fifth of a run's wall before) are off. Budget: 31 intervals, 20.3M env steps.
+        num_timesteps=20_316_160,
+        num_evals=32,
+        run_evals=False,
+        criterion_check=True,
+        stop_at_criterion=True,
     ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(
