@@ -140,6 +140,50 @@ def observation(base_pos_m: Any, base_quat: Any, target_cm: Any, cfg: TaskConfig
     return xp.stack(parts, axis=-1)
 
 
+@dataclasses.dataclass(frozen=True)
+class ObservationField:
+    """One entry of the observation vector, described for people (exported models, docs)."""
+
+    name: str
+    unit: str
+    meaning: str
+
+
+def observation_fields(cfg: TaskConfig) -> tuple[ObservationField, ...]:
+    """Name, unit and meaning of each entry of ``observation(...)`` for ``cfg``, in order.
+
+    Written beside ``observation`` so that the two change together; tests/test_task.py checks
+    every named entry against the value ``observation`` computes.
+    """
+    pos = f"{cfg.obs_position_scale_cm:g} cm"
+    per = f"/ {cfg.obs_position_scale_cm:g} cm"
+    rel = (
+        ObservationField("base_rel_x", pos, f"base x minus waypoint x, world axes, {per}"),
+        ObservationField("base_rel_y", pos, f"base y minus waypoint y, world axes, {per}"),
+    )
+    heading = (
+        ObservationField(
+            "target_forward",
+            pos,
+            f"waypoint minus base along the heading (world x turned by the base yaw), {per}",
+        ),
+        ObservationField(
+            "target_left", pos, f"waypoint minus base, 90 deg left of the heading, {per}"
+        ),
+    )
+    roll = ObservationField("roll", "rad", "base roll (ZYX Euler angles of the base)")
+    pitch = ObservationField("pitch", "rad", "base pitch (ZYX Euler angles), in [-pi/2, pi/2]")
+    yaw = ObservationField("yaw", "rad", "base yaw from world +x, counter-clockwise, in [-pi, pi]")
+    sin_yaw = ObservationField("sin_yaw", "1", "sin(base yaw)")
+    cos_yaw = ObservationField("cos_yaw", "1", "cos(base yaw)")
+    return {
+        "paper": (*rel, roll, pitch, yaw),
+        "sincos_yaw": (*rel, roll, pitch, sin_yaw, cos_yaw),
+        "body_frame": (*heading, roll, pitch, sin_yaw, cos_yaw),
+        "heading_frame": (*heading, roll, pitch),
+    }[cfg.observation]
+
+
 def sanitize_action(action: Any, xp: Any) -> tuple[Any, Any]:
     """Replace non-finite entries by 0 and clip to [-1, 1]; also return how many were bad."""
     finite = xp.isfinite(action)
@@ -158,6 +202,39 @@ def action_to_controls(action: Any, cfg: TaskConfig, xp: Any) -> Any:
     motors = clean[..., :2] * cfg.motor_speed_scale
     tail = clean[..., 2:3] * cfg.tail_scale + cfg.tail_offset
     return xp.concatenate([motors, tail], axis=-1)
+
+
+@dataclasses.dataclass(frozen=True)
+class ActionField:
+    """One entry of the policy action in [-1, 1]: the actuator control is ``scale * a + offset``."""
+
+    name: str
+    actuator: str
+    quantity: str
+    unit: str
+    scale: float
+    offset: float
+
+    @property
+    def control_range(self) -> tuple[float, float]:
+        """The control values that actions in [-1, 1] map to."""
+        ends = (self.offset - self.scale, self.offset + self.scale)
+        return min(ends), max(ends)
+
+
+def action_fields(cfg: TaskConfig) -> tuple[ActionField, ...]:
+    """The action entries in order (``POLICY_ACTUATORS``) with ``action_to_controls``'s scaling.
+
+    Written beside ``action_to_controls``; tests/test_task.py checks that the two agree.
+    """
+    motor = cfg.motor_speed_scale
+    return (
+        ActionField("M_L", POLICY_ACTUATORS[0], "left crank speed", "rad/s", motor, 0.0),
+        ActionField("M_R", POLICY_ACTUATORS[1], "right crank speed", "rad/s", motor, 0.0),
+        ActionField(
+            "T", POLICY_ACTUATORS[2], "tail servo angle", "rad", cfg.tail_scale, cfg.tail_offset
+        ),
+    )
 
 
 def reward(base_pos_m: Any, target_cm: Any, cfg: TaskConfig, xp: Any) -> Any:

@@ -128,3 +128,52 @@ def test_config_rejects_unknown_values():
         task.TaskConfig(observation="pixels")
     with pytest.raises(ValueError, match="unknown TaskConfig keys"):
         task.TaskConfig.from_dict({"arena": 3})
+
+
+def _expected_by_name(pos_m, quat, target_cm, cfg):
+    """Each observation field's value computed from its stated meaning, independently."""
+    rel = (pos_m[:2] * 100.0 - target_cm) / cfg.obs_position_scale_cm
+    roll, pitch, yaw = task.quat_to_rpy(quat, np)
+    heading = np.array([math.cos(yaw), math.sin(yaw)])
+    left = np.array([-math.sin(yaw), math.cos(yaw)])
+    return {
+        "base_rel_x": rel[0],
+        "base_rel_y": rel[1],
+        "target_forward": -rel @ heading,
+        "target_left": -rel @ left,
+        "roll": roll,
+        "pitch": pitch,
+        "yaw": yaw,
+        "sin_yaw": math.sin(yaw),
+        "cos_yaw": math.cos(yaw),
+    }
+
+
+@pytest.mark.parametrize("kind", task.OBSERVATION_KINDS)
+def test_observation_fields_name_what_observation_computes(kind):
+    cfg = task.TaskConfig(observation=kind, obs_position_scale_cm=80.0)
+    rng = np.random.default_rng(4)
+    fields = task.observation_fields(cfg)
+    assert len(fields) == cfg.observation_size
+    assert len({f.name for f in fields}) == len(fields)
+    assert all(f.unit and f.meaning for f in fields)
+    for _ in range(5):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        pos, target = rng.uniform(-1, 1, 3), rng.uniform(-100, 100, 2)
+        obs = task.observation(pos, q, target, cfg, np)
+        want = _expected_by_name(pos, q, target, cfg)
+        np.testing.assert_allclose(obs, [want[f.name] for f in fields], atol=1e-12)
+    pos_fields = [f for f in fields if f.unit.endswith("cm")]
+    assert pos_fields and all(f.unit == "80 cm" for f in pos_fields)
+
+
+def test_action_fields_state_action_to_controls_scaling():
+    cfg = task.TaskConfig(motor_speed_scale=2.0, tail_scale=0.5, tail_offset=0.1)
+    fields = task.action_fields(cfg)
+    assert tuple(f.actuator for f in fields) == task.POLICY_ACTUATORS
+    a = np.random.default_rng(5).uniform(-1, 1, (20, cfg.action_size))
+    scale = np.array([f.scale for f in fields])
+    offset = np.array([f.offset for f in fields])
+    np.testing.assert_allclose(task.action_to_controls(a, cfg, np), a * scale + offset)
+    assert task.action_fields(CFG)[2].control_range == pytest.approx((-0.47, 0.26))

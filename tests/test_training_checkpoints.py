@@ -166,6 +166,32 @@ def test_cli_export(run_dir, tmp_path):
     assert meta["step"] == 1000 and meta["files"]
 
 
+def test_cli_export_onnx_and_c(run_dir, tmp_path, capsys):
+    """``train.py --export RUN --format onnx|c``: the checkpoint's policy, next to the run."""
+    from scorpion_mjx.training.cli import main
+
+    _save(run_dir, 1000, seed=1)
+    _, infer = _save(run_dir, 2000, seed=2)
+    (run_dir / "config.json").write_text(json.dumps({"task": TASK.to_dict()}))
+    assert main(["--export", str(run_dir), "--format", "c"]) == 0
+    header = (run_dir / "policy.h").read_text()
+    assert "2000 training env steps" in header and "scorpion_policy(" in header
+    assert "wrote" in capsys.readouterr().out
+    assert main(["--format", "c"]) == 2 and "goes with --export" in capsys.readouterr().err
+    assert main(["--export", str(run_dir), "--format", "c", "--out", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    ort = pytest.importorskip("onnxruntime", reason="the ONNX check needs the [onnx] extra")
+    pytest.importorskip("onnx", reason="ONNX export needs the [onnx] extra")
+    out = tmp_path / "run.onnx"
+    assert main(["--export", str(run_dir), "--format", "onnx", "--out", str(out)]) == 0
+    obs = _obs()
+    got = ort.InferenceSession(str(out), providers=["CPUExecutionProvider"]).run(
+        None, {"observation": obs}
+    )[0]
+    want, _ = infer(jnp.asarray(obs), jax.random.PRNGKey(0))
+    np.testing.assert_allclose(got, np.asarray(want), atol=1e-5)
+
+
 def test_existing_run_dir_needs_resume(run_dir):
     from scorpion_mjx.training.presets import get_preset
     from scorpion_mjx.training.runner import run_training

@@ -9,6 +9,7 @@ Examples::
     python train.py --preset smoke --num-timesteps 200000 --num-envs 32 --run-dir runs/try1
     python train.py --resume runs/smoke-20250101-120000  # continue from its latest checkpoint
     python train.py --export runs/smoke-20250101-120000 --out policy.npz
+    python train.py --export runs/smoke-20250101-120000 --format onnx --out policy.onnx
     python train.py --preset paper --print-config        # show the config in effect, exit
 """
 
@@ -148,12 +149,21 @@ def build_parser() -> argparse.ArgumentParser:
         "--export",
         metavar="CHECKPOINT_OR_RUN_DIR",
         default=None,
-        help="write a NumPy policy.npz from a checkpoint (or a run's newest good one) and exit",
+        help="write the policy of a checkpoint (or a run's newest good one) and exit: a NumPy "
+        "policy.npz, or with --format an ONNX model or a C99 header (docs/export.md)",
+    )
+    mode.add_argument(
+        "--format",
+        choices=["npz", "onnx", "c"],
+        default=None,
+        help="file format for --export: npz (NumPy Policy), onnx (needs the onnx package) or c "
+        "(C99 header) [npz]",
     )
     mode.add_argument(
         "--out",
         default=None,
-        help="output path for --export (default: policy.npz in the run directory, or ./policy.npz)",
+        help="output path for --export (default: policy.npz, .onnx or .h in the run directory, "
+        "or in the current one)",
     )
     mode.add_argument(
         "--print-config", action="store_true", help="print the config in effect as JSON and exit"
@@ -248,33 +258,40 @@ def default_preset() -> str:
     return choice
 
 
+def _export(src: str, out: str | None, fmt: str) -> int:
+    """``--export``: the checkpoint's policy as ``fmt`` (npz, onnx or c)."""
+    from scorpion_mjx.export import ExportError, export_policy, policy_from_checkpoint
+    from scorpion_mjx.export.formats import SUFFIXES
+    from scorpion_mjx.policy import Policy, PolicyFileError
+    from scorpion_mjx.training.checkpoints import CheckpointError
+
+    if out is None:
+        name = "policy" + SUFFIXES[fmt]
+        out = os.path.join(src, name) if os.path.isfile(os.path.join(src, "config.json")) else name
+    try:
+        policy = policy_from_checkpoint(src)
+        export_policy(policy, out, fmt)
+        if fmt == "npz":
+            policy = Policy.load(out)  # what users will load: read it back once
+    except (CheckpointError, PolicyFileError, ExportError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(
+        f"wrote {out} ({fmt}): obs {policy.observation_size} -> action {policy.action_size}, "
+        f"hidden {list(policy.hidden_sizes)}, "
+        f"{policy.metadata.get('training_env_steps', '?')} training env steps"
+    )
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.export:
-        from scorpion_mjx.export import export_checkpoint
-        from scorpion_mjx.policy import PolicyFileError
-        from scorpion_mjx.training.checkpoints import CheckpointError
-
-        src = args.export
-        out = args.out
-        if out is None:
-            out = (
-                os.path.join(src, "policy.npz")
-                if os.path.isfile(os.path.join(src, "config.json"))
-                else "policy.npz"
-            )
-        try:
-            policy = export_checkpoint(src, out)
-        except (CheckpointError, PolicyFileError) as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-        print(
-            f"wrote {out}: obs {policy.observation_size} -> action {policy.action_size}, "
-            f"hidden {list(policy.hidden_sizes)}, "
-            f"{policy.metadata.get('training_env_steps', '?')} training env steps"
-        )
-        return 0
+        return _export(args.export, args.out, args.format or "npz")
+    if args.format is not None:
+        print("error: --format goes with --export", file=sys.stderr)
+        return 2
     from scorpion_mjx.training.distributed import ClusterSpec, initialize
 
     cluster = ClusterSpec(

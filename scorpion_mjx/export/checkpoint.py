@@ -98,8 +98,8 @@ def _task_config_for(ckpt_path: Path, meta: dict[str, Any]) -> dict[str, Any] | 
     return None
 
 
-def export_checkpoint(source: str | os.PathLike, out: str | os.PathLike) -> Policy:
-    """Write ``out`` (policy.npz) from a checkpoint dir or the newest good one of a run dir."""
+def policy_from_checkpoint(source: str | os.PathLike) -> Policy:
+    """The ``Policy`` of a checkpoint dir, or of the newest good checkpoint of a run dir."""
     from scorpion_mjx.training.checkpoints import resolve_checkpoint
 
     ckpt = resolve_checkpoint(source)
@@ -107,7 +107,7 @@ def export_checkpoint(source: str | os.PathLike, out: str | os.PathLike) -> Poli
     dist = kwargs.get("distribution_type", "tanh_normal")
     if dist != "tanh_normal":
         raise PolicyFileError(f"{ckpt.path}: distribution {dist!r}; only tanh_normal exports")
-    policy = policy_from_params(
+    return policy_from_params(
         ckpt.params,
         activation=str(kwargs.get("activation", "swish")),
         normalize_observations=bool(ckpt.network_config.get("normalize_observations", False)),
@@ -119,5 +119,9 @@ def export_checkpoint(source: str | os.PathLike, out: str | os.PathLike) -> Poli
             "trained_with": ckpt.meta.get("versions"),
         },
     )
-    policy.save(out)
+
+
+def export_checkpoint(source: str | os.PathLike, out: str | os.PathLike) -> Policy:
+    """Write ``out`` (policy.npz) from a checkpoint dir or the newest good one of a run dir."""
+    policy_from_checkpoint(source).save(out)
     return Policy.load(out)
