@@ -3,8 +3,8 @@
 Graph (float32): ``observation [batch, obs]`` -> ``Sub(mean)`` -> ``Div(std)`` -> per hidden
 layer ``MatMul`` + ``Add`` + activation -> ``MatMul`` + ``Add`` with the mean half of the last
 layer (the scale half only matters for sampling in training) -> ``Tanh`` -> ``action [batch,
-act]``: what ``Policy.__call__`` does. Opset 17 and IR version 8, so runtimes back to
-onnxruntime 1.12 load it.
+act]``: what ``Policy.__call__`` does. Opset 17 and IR version 8 rather than the newest, so
+that older runtimes (ONNX Runtime 1.12 and later, by their documented support) load it too.
 
 The task metadata (``metadata.deployment_metadata``) goes into ``metadata_props`` (the whole
 JSON under ``scorpion_mjx.deployment``, plus a few flat keys for quick reading) and the text
