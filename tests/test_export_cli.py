@@ -159,3 +159,15 @@ def test_check_of_an_onnx_model(policy_file, tmp_path, capsys):
     line = capsys.readouterr().out.splitlines()[-1]
     assert line.startswith(f"check: {out}") and "within 1e-05" in line
     assert max_error(random_policy(seed=3), out, "onnx", 500) > 0.01
+
+
+def test_npz_needs_its_suffix_and_check_needs_a_compiler(policy_file, tmp_path, monkeypatch):
+    import scorpion_mjx.export.check as check
+
+    pol = Policy.load(policy_file)
+    with pytest.raises(ExportError, match=r"end in \.npz"):
+        export_policy(pol, tmp_path / "p.bin", "npz")
+    export_policy(pol, tmp_path / "p.h", "c")
+    monkeypatch.setattr(check, "c_compiler", lambda: None)
+    with pytest.raises(ExportError, match="needs a C compiler"):
+        max_error(pol, tmp_path / "p.h", "c", 10)

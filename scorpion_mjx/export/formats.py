@@ -72,6 +72,8 @@ def write_bytes(out: str | os.PathLike, data: bytes) -> None:
 
 def _write_npz(policy: Policy, out: str) -> None:
     out = check_out_path(out)
+    if not out.endswith(".npz"):
+        raise ExportError(f"policy files end in .npz (np.load needs it): {out}")
     try:
         policy.save(out)
     except OSError as exc:
