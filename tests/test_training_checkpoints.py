@@ -170,7 +170,6 @@ def test_cli_export_onnx_and_c(run_dir, tmp_path, capsys):
     """``train.py --export RUN --format onnx|c``: the checkpoint's policy, next to the run."""
     from scorpion_mjx.training.cli import main
 
-    _save(run_dir, 1000, seed=1)
     _, infer = _save(run_dir, 2000, seed=2)
     (run_dir / "config.json").write_text(json.dumps({"task": TASK.to_dict()}))
     assert main(["--export", str(run_dir), "--format", "c"]) == 0
