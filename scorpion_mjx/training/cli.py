@@ -261,7 +261,7 @@ def default_preset() -> str:
 def _export(src: str, out: str | None, fmt: str) -> int:
     """``--export``: the checkpoint's policy as ``fmt`` (npz, onnx or c)."""
     from scorpion_mjx.export import ExportError, export_policy, policy_from_checkpoint
-    from scorpion_mjx.export.formats import SUFFIXES
+    from scorpion_mjx.export.formats import SUFFIXES, check_out_path
     from scorpion_mjx.policy import Policy, PolicyFileError
     from scorpion_mjx.training.checkpoints import CheckpointError
 
@@ -269,6 +269,7 @@ def _export(src: str, out: str | None, fmt: str) -> int:
         name = "policy" + SUFFIXES[fmt]
         out = os.path.join(src, name) if os.path.isfile(os.path.join(src, "config.json")) else name
     try:
+        check_out_path(out)  # before the checkpoint is read: fail fast
         policy = policy_from_checkpoint(src)
         export_policy(policy, out, fmt)
         if fmt == "npz":
