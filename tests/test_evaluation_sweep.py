@@ -160,3 +160,29 @@ def test_every_report_seed_gives_each_checkpoint_its_unseen_seed_counts(run_dir)
         assert all(r["runs"] == 2 for r in entry["report"])
     again = sweep_run(run_dir, criterion=3, every_report_seed=True, **SMALL)  # reused
     assert [e["report"] for e in again["checkpoints"]] == [e["report"] for e in res["checkpoints"]]
+
+
+def test_the_sweep_reuses_training_s_own_criterion_checks(run_dir):
+    """``train.py --criterion-check`` evaluated a checkpoint with the sweep's protocol: its
+    result is taken as it is (here a marked one), not evaluated again; another protocol's is not."""
+    from scorpion_mjx.evaluation.selection import sweep_protocol
+    from scorpion_mjx.export import export_checkpoint
+
+    checks = run_dir / "criterion"
+    checks.mkdir()
+    export_checkpoint(run_dir / "checkpoints" / f"{2000:012d}", checks / "p2000.npz")
+    marked = {"runs": 2, "converged": 2, "mean_final_error_cm": 123.456, "seed": 1}
+    record = {
+        "protocol": sweep_protocol(2, 30, 1, None),
+        "checks": [{"step": 2000, "policy": str(checks / "p2000.npz"), "select": marked}],
+    }
+    (checks / "criterion.json").write_text(json.dumps(record))
+    res = sweep_run(run_dir, criterion=3, **SMALL)
+    by_step = {e["step"]: e for e in res["checkpoints"]}
+    assert by_step[2000]["select"]["mean_final_error_cm"] == 123.456
+    assert by_step[1000]["select"]["mean_final_error_cm"] != 123.456  # evaluated here
+    assert (run_dir / "sweep" / f"policy_{2000:012d}.npz").is_file()
+    record["protocol"] = sweep_protocol(2, 31, 1, None)  # another protocol: not reused
+    (checks / "criterion.json").write_text(json.dumps(record))
+    again = sweep_run(run_dir, criterion=3, fresh=True, **SMALL)
+    assert all(e["select"]["mean_final_error_cm"] != 123.456 for e in again["checkpoints"])

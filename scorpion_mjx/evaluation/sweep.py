@@ -26,9 +26,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-#: Seeds of the start draws (numpy), distinct from evaluate.py's default seed 0.
-SELECT_SEED = 1
-REPORT_SEEDS = (2, 3)
+from scorpion_mjx.evaluation.selection import (  # noqa: F401 - re-exported: the sweep's API
+    REPORT_SEEDS,
+    SELECT_SEED,
+    SUMMARY_KEYS,
+    summarize_report,
+    sweep_protocol,
+)
 
 
 def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
@@ -60,27 +64,40 @@ def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
     return rows
 
 
-#: The per-seed figures a sweep (and a shipped policy's record) keeps of an evaluation report.
-SUMMARY_KEYS = (
-    "runs",
-    "converged",
-    "mean_final_error_cm",
-    "median_final_error_cm",
-    "max_final_error_cm",
-    "mean_time_to_margin_s",
-    "invalid_physics_runs",
-    "seed",
-)
-
-
-def summarize_report(report: dict[str, Any]) -> dict[str, Any]:
-    """The :data:`SUMMARY_KEYS` of a ``run_evaluation`` report."""
-    return {k: report.get(k) for k in SUMMARY_KEYS}
-
-
 def _rank(entry: dict[str, Any]) -> tuple[int, float]:
     """Sweep entries order by converged runs, then by lower mean final error."""
     return (entry["select"]["converged"], -entry["select"]["mean_final_error_cm"])
+
+
+def _criterion_check_entries(
+    run_dir: Path, out_dir: Path, protocol: dict[str, Any]
+) -> dict[int, dict]:
+    """Checkpoints training's own criterion check evaluated under this protocol, by step.
+
+    ``train.py --criterion-check`` evaluates checkpoints while it trains (training/criterion.py)
+    with the sweep's protocol and seed; those results are reused (their policy files copied
+    next to the sweep's) instead of evaluated again.
+    """
+    from scorpion_mjx.training.criterion import load_results
+
+    try:
+        checks = load_results(run_dir)
+    except (OSError, json.JSONDecodeError):
+        return {}
+    if not checks or checks.get("protocol") != protocol:
+        return {}
+    entries = {}
+    for c in checks.get("checks") or []:
+        src = Path(c.get("policy", ""))
+        if "select" not in c or not src.is_file():
+            continue
+        step = int(c["step"])
+        dst = out_dir / f"policy_{step:012d}.npz"
+        if not dst.is_file():
+            dst.write_bytes(src.read_bytes())
+        entries[step] = {"step": step, "checkpoint": None, "select": c["select"],
+                         "from_criterion_check": True}  # fmt: skip
+    return entries
 
 
 def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[int, dict]:
@@ -136,7 +153,6 @@ def sweep_run(
     """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
-    from scorpion_mjx.paths import model_digest
     from scorpion_mjx.training.checkpoints import CheckpointError, list_checkpoints
 
     run_dir = Path(run_dir).resolve()
@@ -152,20 +168,20 @@ def sweep_run(
         runs=runs, steps=steps, model_path=model_path, plots=False, progress=False,
         workers=workers,
     )  # fmt: skip
-    protocol = {
-        "runs": runs,
-        "steps": steps,
-        "select_seed": select_seed,
-        "model": str(Path(model_path).resolve()) if model_path else None,
-        # the model's contents, so an edited or regenerated model is evaluated again
-        "model_sha256": model_digest(model_path),
-    }
-    cached = {} if fresh else _cached_entries(out_dir, protocol, log)
+    protocol = sweep_protocol(runs, steps, select_seed, model_path)
+    cached = {}
+    if not fresh:
+        cached = _criterion_check_entries(run_dir, out_dir, protocol)
+        cached.update(_cached_entries(out_dir, protocol, log))
     entries: list[dict[str, Any]] = []
     for ckpt in ckpts:
         step = int(ckpt.name)
         entry = cached.pop(step, None)
         reused = entry is not None
+        if reused and entry.get("checkpoint") is None:  # from training's criterion check
+            row = progress.get(step, {})
+            entry.update(checkpoint=str(ckpt), wall_s=row.get("wall_s"),
+                         train_eval_final_distance_cm=row.get("final_distance_cm"))  # fmt: skip
         if not reused:
             policy_file = out_dir / f"policy_{step:012d}.npz"
             try:

@@ -139,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--preset",
         choices=sorted(PRESETS),
         default=None,
-        help="starting configuration (default: paper when JAX sees a GPU/TPU, else cpu; see "
+        help="starting configuration (default: fast when JAX sees a GPU/TPU, else cpu; see "
         "scorpion_mjx/training/presets.py for why each value)",
     )
     mode.add_argument(

@@ -2,7 +2,7 @@
 
 The criterion is the paper's protocol on C MuJoCo: >= 24 of 25 random starts converge (5 cm
 margin over the last 10 s of 100 s) on the sweep's *selection* seed
-(``scorpion_mjx.evaluation.sweep.SELECT_SEED``). Brax's in-training evals are something else
+(``scorpion_mjx.evaluation.selection.SELECT_SEED``). Brax's in-training evals are something else
 (one 50 s MJX episode per eval env on the accelerator) and, on a fast GPU run, cost a fifth of
 its wall time. So a :class:`CriterionWatcher` takes each checkpoint's parameters, exports the
 NumPy policy, and steps the 25 runs in a pool of ``spawn``-ed worker processes on the host's CPU
@@ -72,7 +72,7 @@ class CriterionSpec:
     def resolved_seed(self) -> int:
         if self.seed is not None:
             return int(self.seed)
-        from scorpion_mjx.evaluation.sweep import SELECT_SEED
+        from scorpion_mjx.evaluation.selection import SELECT_SEED
 
         return SELECT_SEED
 
@@ -129,6 +129,10 @@ class CriterionWatcher:
         self.skipped: list[int] = []
         self.hit: dict[str, Any] | None = None
         self.error: str | None = None
+        from scorpion_mjx.evaluation.selection import sweep_protocol
+
+        #: The sweep's protocol record, so ``sweep`` reuses these checks instead of redoing them.
+        self.protocol = sweep_protocol(self.spec.runs, self.spec.steps, self.seed, model_path)
         # spawn, not fork: this process holds JAX / XLA (and maybe CUDA) threads.
         self._pool = ProcessPoolExecutor(
             max_workers=self.workers, mp_context=multiprocessing.get_context("spawn")
@@ -196,6 +200,7 @@ class CriterionWatcher:
 
     def _check(self, step: int, params: Any, process_s: float) -> None:
         from scorpion_mjx.evaluation import protocols
+        from scorpion_mjx.evaluation.selection import summarize_report
 
         t0 = time.monotonic()
         policy = self._to_policy(params, step)
@@ -226,6 +231,7 @@ class CriterionWatcher:
             "check_s": time.monotonic() - t0,
             "checked_at_process_s": process_age_s(),
             "policy": str(path),
+            "select": summarize_report(result),
         }
         met = entry["converged"] >= spec.criterion
         with self._cv:
@@ -243,6 +249,7 @@ class CriterionWatcher:
         with self._cv:
             return {
                 "spec": {**asdict(self.spec), "seed": self.seed},
+                "protocol": self.protocol,
                 "workers": self.workers,
                 "hit": self.hit,
                 "checks": list(self.results),
