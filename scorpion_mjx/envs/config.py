@@ -47,13 +47,13 @@ class EnvConfig:
     #: iterations; ``substeps`` = straight-line code). Where an XLA loop on a GPU has the host
     #: read its condition back at every iteration, a step with much host-side work (MuJoCo
     #: Warp's foreign-function call) leaves the device idle once per substep; unrolled, the
-    #: host can run ahead. Untimed on a GPU so far (README, Benchmarks). With the JAX
+    #: host can run ahead. Untimed on a GPU so far (docs/benchmarks.md). With the JAX
     #: implementation it multiplies the compiled program (and compile time) by the unroll.
     substep_unroll: int = 1
     #: MuJoCo Warp physics steps per MJX call (``mjx_impl="warp"`` only; must divide the
     #: substeps): ``envs.warp_substeps.fused_step`` runs them in one foreign-function call and
     #: one captured CUDA graph instead of one call per step, for the fixed per-call cost
-    #: measured on an H100 (README, Benchmarks). 1 = MJX's own ``mjx.step``. None (default) =
+    #: measured on an H100 (docs/benchmarks.md). 1 = MJX's own ``mjx.step``. None (default) =
     #: all substeps of a control step in one call on Warp (+2.7 % on an H200, mujoco-mjx 4.1;
     #: falling back, with a warning, to 1 where the installed mujoco-mjx's binding cannot be
     #: fused) and 1 on JAX.

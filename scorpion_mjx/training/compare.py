@@ -3,7 +3,7 @@
 ``python -m scorpion_mjx.training.compare RUN_A RUN_B ... --out curves.png`` reads each run's
 ``progress.csv`` (a run directory or the CSV itself), prints the final distance and return of
 every run at the env-step counts they share, and plots final distance and return against env
-steps. This is how presets and task variants are compared in the README: same budget, same
+steps. This is how presets and task variants are compared in docs/results.md: same budget, same
 axes, every run shown (not the best one alone).
 
 Resumed runs restart their wall clock in ``progress.csv``; the table therefore compares at equal

@@ -22,21 +22,21 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     env contributes one unroll per update: 163,840 env steps per update, 4 epochs. 50M env steps
     = ~305 updates in 20 eval intervals; at the ~30k env steps/s measured for Brax PPO on the
     stand-in model on one H100 that is ~30 min of training (the paper trained ~6 h on a GTX
-    1080 Ti). Measured on one H100 with the real model (JAX 0.11.2): setup + compile + first
-    eval 185 s (164 s of it compiling). Measured on one H200 (JAX 0.11.2, fourth session), with
+    1080 Ti). Measured on one H100 with the real model (2026-12-14, JAX 0.11.2): setup + compile
+    + first eval 185 s (164 s of it compiling). Measured on one H200 (2026-12-14, JAX 0.11.2), with
     batch 256 x 32 minibatches (the same 8,192 sequences per update) and the heading-frame
     observation, i.e. the ``fast`` preset: 45.5k env steps/s over the training epochs. This
-    preset itself on one H100 (fifth session): 42.4k env steps/s, 205 s of compile (the cache
+    preset itself on one H100 (2026-12-14): 42.4k env steps/s, 205 s of compile (the cache
     held only the other preset's programs), eval return -108.9 -> -76.5 after 2.13M env steps.
 ``fast`` — ``paper`` with the ``heading_frame`` observation (the waypoint in the robot's heading
     frame, roll, pitch; no absolute yaw) and batch 256 x 32 minibatches; network, learning
     rate, discount and entropy are the paper's. The task is invariant to rotating the scene
     about the vertical; this observation is too, so the policy need not learn the rotation
-    from (x, y, yaw) itself. Measured on one H100 (fifth session, 13 evals of 2.13M env steps,
+    from (x, y, yaw) itself. Measured on one H100 (2026-12-14, 13 evals of 2.13M env steps,
     42.1-42.7k env steps/s): training seeds 0, 1 and 2 reached >= 24 / 25 on the sweep's
     selection seed at 4.26M / 8.52M / 6.39M env steps, 418 s (cold compile, 272 s) / 301 s /
     235 s (compile cache warm, 30 s) into the run, and 25+25 / 25+25 / 24+25 of 25 on the two
-    unseen seeds (README "Results"). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
+    unseen seeds (docs/results.md). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
     Budget: 12.78M env steps in 6 intervals of 2.13M (those runs' eval interval; they stopped at
     their wall budgets by 12.78M), i.e. ~300 s of training, ~100 s of evals and 30-270 s of
     compile on one H100. The final checkpoint is not always the best (seed 2: 24 / 25 at 6.39M,
@@ -44,8 +44,8 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     ``python train.py`` uses this preset where JAX sees an accelerator.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
-    in one hour it reached 17 / 25 where the paper's observation reached 2 / 25 (README,
-    "Comparing runs"). 64 envs, unroll 20, batch 64 x 8 minibatches = 512
+    in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
+    (docs/results.md, the observation study). 64 envs, unroll 20, batch 64 x 8 minibatches = 512
     sequences (8 unrolls per env per update): 10,240 env steps per update, 4 epochs. On the CPU
     the rollout batch size barely changes env steps/s (~350-600 measured here at 16-256 envs,
     20 physics substeps per env step at the first model's 5 ms timestep, under load from other
