@@ -1,9 +1,10 @@
 """README.md and docs/*.md stay honest where a test can tell.
 
-- Every command in a fenced ``bash`` block that runs one of the project's entry points
-  (``python train.py``, ``python evaluate.py``, ``python -m scorpion_mjx.X``, the ``scorpion-*``
-  console scripts of pyproject.toml) uses only options that entry point accepts, and a value
-  it accepts wherever the option has a fixed set of choices.
+- Every command that runs one of the project's entry points (``python train.py``, ``python
+  evaluate.py``, ``python -m scorpion_mjx.X``, the ``scorpion-*`` console scripts of
+  pyproject.toml), in a fenced ``bash`` block or as an inline code span (tables show commands
+  so), uses only options that entry point accepts, and a value it accepts wherever the option
+  has a fixed set of choices.
 - Every relative link and image in those pages points at a file that exists.
 
 The pages are what a user copies from, so a renamed flag or a moved plot must fail CI, not the
@@ -148,9 +149,17 @@ class Entry:
     help_argv: tuple[str, ...]  # a subprocess printing its --help
 
 
+def names_a_pattern(name: str) -> bool:
+    """``scorpion_mjx.X``, ``scorpion_mjx...``, ``scorpion-*``: a kind of command, not one."""
+    return any(c in name for c in "*<>") or "..." in name or bool(re.search(r"[.-][A-Z]+$", name))
+
+
 def entry_point(argv: tuple[str, ...]) -> tuple[Entry | None, list[str], str | None]:
     """(entry, its arguments, error) for a command; (None, [], None) for any other program."""
     prog = argv[0]
+    named = argv[2] if len(argv) > 2 and argv[1] == "-m" else prog
+    if names_a_pattern(named):
+        return None, [], None
     if re.fullmatch(r"(.*/)?python3?(\.\d+)?", prog) and len(argv) > 1:
         if argv[1] == "-m" and len(argv) > 2 and argv[2].split(".")[0] == "scorpion_mjx":
             module = argv[2]
@@ -283,14 +292,46 @@ def check_arguments(cmd: Command, entry: Entry, args: list[str]) -> list[str]:
     return errors
 
 
+def outside_fences(text: str) -> str:
+    """The text with every fenced block (fences included) blanked; line numbers kept."""
+    lines = text.splitlines()
+    for block in fenced_blocks(text):
+        for i in range(block.line - 2, min(block.line + len(block.lines), len(lines))):
+            lines[i] = ""
+    return "\n".join(lines)
+
+
+CODE_SPAN = re.compile(r"(`+)((?:(?!\1).)+?)\1", re.S)
+#: An inline code span that is a command of one of the entry points (tables show commands so).
+INLINE_COMMAND = re.compile(r"\s*(python3? (train\.py|evaluate\.py|-m scorpion_mjx)|scorpion-)")
+
+
+def prose(text: str) -> str:
+    """The text outside fenced blocks and code spans (links there are not links)."""
+    return CODE_SPAN.sub(lambda m: "\n" * m.group(0).count("\n"), outside_fences(text))
+
+
+def inline_command_blocks(text: str) -> list[Block]:
+    """Each inline code span of the prose that runs an entry point, as a one-line block."""
+    body = outside_fences(text)
+    return [
+        Block("bash", body.count("\n", 0, m.start()) + 1, [" ".join(m.group(2).split())])
+        for m in CODE_SPAN.finditer(body)
+        if INLINE_COMMAND.match(m.group(2))
+    ]
+
+
 def page_commands(page: Path) -> tuple[list[Command], list[str]]:
+    """The commands of a page's shell blocks and of its inline code spans that run an entry
+    point (a table's command column, a command in a sentence)."""
     commands, errors = [], []
     rel = page.relative_to(REPO).as_posix() if page.is_relative_to(REPO) else page.name
-    for block in fenced_blocks(page.read_text()):
-        if block.lang in SHELL_LANGS:
-            found, bad = shell_commands(block, rel)
-            commands += found
-            errors += bad
+    text = page.read_text()
+    blocks = [b for b in fenced_blocks(text) if b.lang in SHELL_LANGS]
+    for block in blocks + inline_command_blocks(text):
+        found, bad = shell_commands(block, rel)
+        commands += found
+        errors += bad
     return commands, errors
 
 
@@ -324,17 +365,6 @@ INLINE_LINK = re.compile(
 )
 REFERENCE_LINK = re.compile(r"^ {0,3}\[[^\]]+\]:\s*<?([^\s>]+)>?", re.M)
 HTML_SRC = re.compile(r"<(?:img|a)\s[^>]*(?:src|href)=[\"']([^\"']+)[\"']", re.I)
-
-
-def prose(text: str) -> str:
-    """The text outside fenced blocks and code spans (links there are not links); line
-    numbers kept."""
-    lines = text.splitlines()
-    for block in fenced_blocks(text):  # the fences themselves too
-        for i in range(block.line - 2, min(block.line + len(block.lines), len(lines))):
-            lines[i] = ""
-    spans = re.compile(r"(`+)(?:(?!\1).)+?\1", re.S)
-    return spans.sub(lambda m: "\n" * m.group(0).count("\n"), "\n".join(lines))
 
 
 def link_targets(text: str) -> list[tuple[int, str]]:
@@ -391,6 +421,8 @@ def test_a_made_up_option_a_bad_choice_and_an_unknown_module_fail(tmp_path):
         "```python\n"
         "python train.py --not-a-shell-block\n"
         "```\n"
+        "| run | `python evaluate.py --seeds 3` |\n"
+        "Any `python -m scorpion_mjx.X` or `scorpion-*` command; `train.py --not-a-command`.\n"
     )
     errors, checked = check_pages([page])
     text = "\n".join(errors)
@@ -400,9 +432,11 @@ def test_a_made_up_option_a_bad_choice_and_an_unknown_module_fail(tmp_path):
     assert "python evaluate.py --engine takes one of" in text and "'bullet'" in text
     assert "no module scorpion_mjx.no_such_module" in text
     assert "no console script scorpion-no-such-tool" in text
+    assert "page.md:12: `python evaluate.py --seeds 3`: python evaluate.py has no option" in text
     assert "--ignored" not in text and "--not-a-shell-block" not in text
-    assert len(errors) == 5, text  # the placeholder line is fine
-    assert checked == 4
+    assert "--not-a-command" not in text and "scorpion_mjx.X" not in text
+    assert len(errors) == 6, text  # the placeholder line is fine
+    assert checked == 5
 
 
 def test_a_missing_file_or_image_fails(tmp_path):

@@ -297,10 +297,10 @@ INTRO = """\
 
 Rollout throughput of the scorpion (`models/mjcf/scene.xml`: 45 dof, 20 equality `connect` loop
 closures, floor-only contacts; timestep 1/150 s, i.e. 15 physics substeps per 0.1 s control
-step, since the second session: each device section says the substeps its records ran at;
-since the sixth session its welded links are fused at compile time and the Newton solver
-runs 4 line-search iterations instead of 8, with the robot's acceptance figures unchanged:
-records of other models or settings name them in their label)
+step, since commit 000493f of 2026-12-14: each device section says the substeps its records
+ran at; since commits e8ca8d8 and 2fe8da3 of 2026-12-14 its welded links are fused at compile
+time and the Newton solver runs 4 line-search iterations instead of 8, with the robot's
+acceptance figures unchanged: records of other models or settings name them in their label)
 on every engine the project can run, from the same random starts (`env.reset`) under the same
 seeded action stream (policy actions in [-1, 1]^3 held for each control step and mapped to
 actuator controls by `task.action_to_controls`).
@@ -325,7 +325,7 @@ predicted to run past the timeout.
 
 Reproduce (CPU, about 20 minutes on 2 cores, MJX compiles 40-80 s per batch size):
 
-```
+```bash
 python -m scorpion_mjx.bench --engines mjx,mjx-raw,mujoco,mujoco-env,pybullet,warp \\
     --engine-num-envs mjx-raw=1,32,256 --ppo --out docs/benchmarks/cpu-<date>.json
 python -m scorpion_mjx.bench.report        # this page and the plot
@@ -333,11 +333,11 @@ python -m scorpion_mjx.bench.report        # this page and the plot
 
 GPU (one H100, under 10 minutes; what does not fit in `--time-budget` is recorded as skipped):
 
-```
+```bash
 python -m scorpion_mjx.bench --engines mjx,ppo,mjx-raw,mujoco,warp \\
     --num-envs 1024,4096,16384,65536,131072 --engine-num-envs mujoco=16,256,4096,16384 \\
     --threads all --time-budget 540 --case-timeout 240 --out docs/benchmarks/h100-<date>.json
-python -m scorpion_mjx.bench --engines ppo --ppo-backend warp --ppo-num-envs 8192 \
+python -m scorpion_mjx.bench --engines ppo --ppo-backend warp --ppo-num-envs 8192 \\
     --case-timeout 240 --out docs/benchmarks/h100-<date>-ppo-warp.json   # PPO on MuJoCo Warp
 ```
 
@@ -354,6 +354,166 @@ A Warp case never counts its first call, which loads Warp's modules and captures
 graph; an XLA case is compiled ahead, so a first call longer than `--min-time` is its
 measurement.
 """
+
+
+#: What the records say, newest first: the figures each device reached, the command of each,
+#: and what was learned. Hand-written (a record holds numbers, not their reading); dated and
+#: versioned like the records, so it stays true when newer ones arrive.
+FINDINGS = """\
+## Findings, by date
+
+Targets for one H100: >= 3M physics steps/s at <= 16,384 envs, >= 150k env steps/s, >= 10x the
+same host's C MuJoCo on all its cores, and the Brax PPO loop >= 100k env steps/s. Every figure
+below is in the tables further down; `scorpion-bench` is `python -m scorpion_mjx.bench`.
+
+### 2026-12-16, one H100: every target met
+
+mujoco and mujoco-mjx 4.1.0, JAX 0.11.2, warp-lang 1.20.1; 16-core Xeon host (family 6 model
+207); all on one machine within eight minutes (`h100-2026-12-16-*.json`).
+
+| engine | envs | physics steps/s | env steps/s | vs C MuJoCo, 16 cores | command |
+|---|---|---|---|---|---|
+| MuJoCo Warp env step, 15 substeps per MJX call (the default) | 16,384 | **3.52M** (repeat 3.52M) | **234k** | **12.4x** | `scorpion-bench --engines warp,mujoco --num-envs 16384 --threads all --env-config substep_fusion=15` |
+| MuJoCo Warp env step, one MJX call per substep | 16,384 | 3.41M | 228k | 12.1x | `scorpion-bench --engines warp --num-envs 16384 --env-config substep_fusion=1` |
+| MuJoCo Warp env step, 15 per call | 4,096 / 8,192 / 32,768 | 2.52M / 3.14M / 3.76M | 168k / 209k / 251k | | `scorpion-bench --engines warp --engine-num-envs warp=4096,8192,32768 --env-config substep_fusion=15` |
+| C MuJoCo `mujoco.rollout`, 16 threads (same run as the first row) | 16,384 | 283k | 19k | 1x | the first row's |
+| Brax PPO loop on MuJoCo Warp, 15 per call | 8,192 | 2.47M | 164k | | `scorpion-bench --engines ppo --ppo-num-envs 8192 --ppo-backend warp --env-config substep_fusion=15` |
+
+Against the H100 of 2026-12-15 (mujoco-mjx 3.17.0, the same Warp buffers, one call per
+substep: 2.84M), one call per substep is now 3.41M (+20 %) and fusion adds 3.1 % on top; both
+the versions and the host CPU changed between the two (that host: family 6 model 143, 2.0 GHz,
+105 MB cache; this one model 207, 2.1 GHz, 300 MB), and the time around each MJX call is
+host-side work, so these runs cannot say which gave the 20 %. The other CPU is also why C
+MuJoCo reached 283k here against 186k then, and why the ratio is lower than then (15.2x). Each
+timing is short (two timed calls of 20 control steps at 16,384 envs, 2.8 s); the repeat agreed
+to 0.03 %. The robot's loops stay closed on this H100's MuJoCo Warp (`scorpion-acceptance
+--warp`: largest gap 0.63 mm, finite), and the Warp tests passed there (11 of 11).
+
+### 2026-12-16, one H200: every target met
+
+The same versions; 16-core Xeon host (family 6 model 207); one bench process per row group, all
+within ten minutes (`h200-2026-12-16-*.json`).
+
+| engine | envs | physics steps/s | env steps/s | vs C MuJoCo, 16 cores |
+|---|---|---|---|---|
+| MuJoCo Warp env step, 15 substeps per MJX call (the default) | 16,384 | **3.68M** (repeat 3.68M) | **245k** | **13.6x** |
+| MuJoCo Warp env step, one MJX call per substep | 16,384 | 3.58M (repeats 3.58M, 3.59M) | 239k | 13.2x |
+| MuJoCo Warp env step, 15 per call | 4,096 / 8,192 / 32,768 | 2.61M / 3.26M / 3.63M | 174k / 217k / 242k | |
+| C MuJoCo `mujoco.rollout`, 16 threads | 16,384 | 271k | 18k | 1x |
+| Brax PPO loop on MuJoCo Warp, 15 per call | 8,192 | 2.42M | 161k | |
+
+Commands: `scorpion-bench --engines warp --num-envs 16384 --env-config substep_fusion=15` (and
+`=1`, alternating, two runs each), `--engine-num-envs warp=4096,8192,32768` for the other sizes,
+`scorpion-bench --engines warp,mujoco --num-envs 16384 --threads all --env-config
+substep_fusion=15` for C MuJoCo, `scorpion-bench --engines ppo --ppo-num-envs 8192 --ppo-backend
+warp --env-config substep_fusion=15`. The C MuJoCo row comes from that run; its Warp case (the
+machine's first, kernels compiling) measured 982k because the bench took its 5.0 s first call,
+which loads Warp's modules and captures the CUDA graph, as the measurement. The bench now never
+times a Warp case's first call (`tests/test_bench.py`); that record is left out of
+`docs/benchmarks/` and the file holds the C MuJoCo record alone. The 32,768 case was timed by that same rule before the fix (its
+first call took 2.7 s), so 3.63M is a lower bound.
+
+One MJX call per substep measured 3.58M here against 2.92M on the H200 of 2026-12-15
+(mujoco-mjx 3.17.0, and larger Warp buffers then: 52 contacts and 273 constraint rows per
+world, now 19 and 141); these runs cannot tell the two changes apart. Fusing the 15 substeps
+into one call adds 2.7 %, far less than the H100 fit of 2026-12-15 predicted for mujoco-mjx
+3.17.0 (3.26M against 2.84M, +15 %): with 4.1.0 little of that per-call cost seems left.
+Fused and plain steps agree within MuJoCo Warp's own run-to-run spread on a GPU (its kernels
+accumulate with atomics: two plain runs part by 2.1e-6 in qpos after 3 control steps on this
+H200, fused ones from them by 1.3e-6 to 2.3e-6; on the CPU they agree to 1e-6).
+
+### 2026-12-15, one H100: 3M physics steps/s missed by 5 %
+
+mujoco 4.0.1, mujoco-mjx 3.17.0, JAX 0.11.2, warp-lang 1.20.1; 16-core Xeon host (family 6
+model 143); each row group is one bench run, with C MuJoCo on the same host in the same run
+(`h100-2026-12-15-*.json`).
+
+| engine | envs | physics steps/s | env steps/s | vs C MuJoCo, 16 cores |
+|---|---|---|---|---|
+| MuJoCo Warp env step | 4,096 | 2.02M | 135k | |
+| MuJoCo Warp env step | 16,384 | 2.84M | 189k | 15.2x |
+| MuJoCo Warp env step | 32,768 | 3.03M | 202k | |
+| MuJoCo Warp env step | 65,536 | 3.18M | 212k | |
+| MJX env step (JAX) | 16,384 | 754k | 50k | 4.0x |
+| C MuJoCo `mujoco.rollout`, 16 threads | 16,384 | 186k | 12k | 1x |
+| C MuJoCo `mujoco.rollout`, 16 threads (its best size) | 1,024 | 213k | 14k | |
+| C MuJoCo `mujoco.rollout`, 1 thread | 1,024 | 17k | 1.1k | |
+| Brax PPO loop on MuJoCo Warp | 8,192 | 2.28M | 152k | |
+| Brax PPO loop on MJX (JAX) | 8,192 | 677k | 45k | |
+
+Commands: `scorpion-bench --engines warp,mujoco,mjx --num-envs 16384 --engine-num-envs
+warp=4096,16384,32768,65536 --threads all`, `scorpion-bench --engines mujoco --num-envs 1024
+--threads 1,all`, `scorpion-bench --engines ppo --ppo-num-envs 8192 --ppo-backend warp` (and
+`mjx`). 150k env steps/s (189k), 10x the host's C MuJoCo (15.2x at the same size, 13.3x
+against C MuJoCo's best size) and PPO 100k env steps/s (152k) were met; 3M physics steps/s at
+<= 16,384 envs was not: 2.84M (3.03M needed 32,768). Two more runs of the 16,384 case gave
+2.85M and 2.84M.
+
+Where the rest went (`scorpion-bench-stages --impl warp --num-envs 16384`): MuJoCo Warp's own
+captured step takes 4.98 ms for the 16,384 worlds, **3.29M physics steps/s**: the solver 40 %,
+position stage 26 % (constraint build 11 %, kinematics 9 %), the implicit integrator 14 %,
+`fwd_acceleration` 12 %. The same step called through MJX costs 5.69 ms (2.88M, physics only,
+`--engines warp-raw`; the env's observation, reward and resets cost 1 % more), and the Warp env
+step's time per physics step fits 0.81 ms + 0.30 us x num_envs from 4,096 to 65,536 envs:
+about 0.8 ms per step that does not grow with the batch, while Warp's own graph has next to no
+such term (4.98 ms at 16,384 = 0.30 us x 16,384). That points at time around each MJX call
+(host-side work while the device waits), not at GPU work. Two switches go at it:
+`substep_fusion=n` (`--env-config`, a divisor of the 15 substeps) runs n MuJoCo Warp steps
+inside one MJX call and one captured CUDA graph (`scorpion_mjx/envs/warp_substeps.py`, built
+from MJX's own generated binding), so a control step pays the per-call cost once instead of 15
+times; it became the default on MuJoCo Warp once timed (above). `substep_unroll=15` unrolls the
+substep scan, which helps if the wait is XLA's loop reading its condition back to the host at
+every iteration; it is still untimed on a GPU.
+
+What did not help on Warp (this H100, 16,384 envs): 3 line-search iterations (2.85M; the model
+keeps 4), solver `tolerance` 1e-5 or 1e-4 (2.85M both, and Warp's own step the same 5.0 ms:
+the solver's early exit does not shorten the batch's step here), and even 3 Newton iterations,
+which fail the loop-gap check, only reach 2.93M.
+
+### 2026-12-15, one H200: MuJoCo Warp 2.92M at 16,384 envs
+
+mujoco 4.0.1, mujoco-mjx 3.17.0, JAX 0.11.2, warp-lang 1.20.1, larger Warp buffers than now (52
+contacts and 273 rows per world); 16-core host (`h200-2026-12-15-*.json`). `scorpion-bench
+--engines warp,mjx,mujoco --num-envs 4096,16384,65536 --engine-num-envs mujoco=16384
+--engine-num-envs mjx=16384 --threads all,1`: Warp 2.92M physics steps/s
+at 16,384 (195k env steps/s, 15.8x the host's C MuJoCo at 185k), 3.20M at 65,536; MJX-JAX 821k
+(4.4x). `scorpion-bench --engines ppo --ppo-num-envs 8192 --ppo-backend warp`: 157k env
+steps/s. `XLA_FLAGS=--xla_gpu_triton_gemm_any=true` changed nothing for MJX (819k);
+`ls_iterations=8` and `jacobian=sparse` ran at the same speed on Warp (2.92M) and
+`jacobian=dense` at 2.14M.
+
+### 2026-12-15, the 2-core CPU VM: fused Warp substeps
+
+mujoco 4.0.1, mujoco-mjx 3.17.0, warp-lang 1.20.1, MuJoCo Warp running its kernels on the CPU
+(`cpu-2026-12-15-warp-*.json`): `scorpion-bench --engines warp --num-envs 2 --min-time 5
+--control-steps 4`, alternating with `--env-config substep_fusion=15`: one call per substep 226
+and 227 physics steps/s at 2 envs, fused 354 and 383; at 16 envs (`--num-envs 16
+--control-steps 2`) 1,457 against 1,733. A CPU
+figure only; the GPU ones are above.
+
+### 2026-12-14, the 2-core CPU VM: the model's solver settings
+
+mujoco 4.0.1, mujoco-mjx 3.17.0, JAX 0.10.2 (`cpu-2026-12-14-variants.json`). The stage profile
+(`scorpion-bench-stages --num-envs 32`) shows the constraint solver taking 66-69 % of an
+`mjx.step`, the rest spread over a dozen stages of 2-8 % each. What passes the robot's
+acceptance figures went into the model (see docs/robot.md): 4 line-search iterations instead
+of 8 and the welded tail and palp links fused (tree depth 7 -> 3). MJX env step at 32 envs,
+physics steps/s (`scorpion-bench --engines mjx --num-envs 32`, with `--model` on the old
+models and `--env-config` for the variants): 2.6k before, 2.7k fused, 3.3k fused with
+`ls_iterations=4`, 3.6k on the committed model (+37 %; runs a few minutes apart vary by about
+10 %); `jacobian=sparse` 2.7k, so the model keeps `auto` (dense at 45 dof). On 2026-12-15, 3
+line-search iterations were not measurably faster (two runs each, 3.8k / 3.4k with 4, 2.8k /
+3.8k with 3). On mujoco 4.1.0 (2026-12-16, `cpu-2026-12-16-mujoco41*.json`, `scorpion-bench
+--engines mjx,mujoco,mujoco-env,pybullet --num-envs 1,32,128 --ppo`): MJX 3.0k at 32 envs
+(3.3k in a second run), within the VM's spread of the 3.6k on 4.0.1.
+
+### 2026-12-14, one H200: the first GPU figures
+
+mujoco 4.0.1, mujoco-mjx 3.17.0, JAX 0.11.2, the model before e8ca8d8 (unfused, 8 line-search
+iterations) (`h200-2026-12-14.json`): MJX env step 652k / 751k / 807k physics steps/s at
+4,096 / 16,384 / 65,536 envs against C MuJoCo on the host's 16 cores at 250k (4,096) and 243k
+(16,384): 3.1x. Brax PPO on MJX-JAX in a training run on that H200: 45.5k env steps/s.
+"""  # noqa: E501 (markdown table rows)
 
 
 VERSION_KEYS = ("jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "pybullet", "warp-lang", "python")
@@ -477,6 +637,7 @@ def render_markdown(
     parts = [INTRO.replace("{engine_table}", engine_table)]
     if plot_rel:
         parts.append(f"![physics steps/s vs num_envs]({plot_rel})\n")
+    parts.append(FINDINGS)
     groups = by_device(records)
     for device, recs in groups.items():
         dates = sorted({str(r.get("timestamp", ""))[:10] for r in recs})
