@@ -496,7 +496,7 @@ figure only; the GPU ones are above.
 mujoco 4.0.1, mujoco-mjx 3.17.0, JAX 0.10.2 (`cpu-2026-12-14-variants.json`). The stage profile
 (`scorpion-bench-stages --num-envs 32`) shows the constraint solver taking 66-69 % of an
 `mjx.step`, the rest spread over a dozen stages of 2-8 % each. What passes the robot's
-acceptance figures went into the model (see docs/robot.md): 4 line-search iterations instead
+acceptance figures went into the model ([robot](robot.md)): 4 line-search iterations instead
 of 8 and the welded tail and palp links fused (tree depth 7 -> 3). MJX env step at 32 envs,
 physics steps/s (`scorpion-bench --engines mjx --num-envs 32`, with `--model` on the old
 models and `--env-config` for the variants): 2.6k before, 2.7k fused, 3.3k fused with
