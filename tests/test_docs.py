@@ -363,14 +363,28 @@ INLINE_LINK = re.compile(
     r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]"  # [text] or ![alt], one level of nested brackets
     r"\(\s*<?([^)\s>]+)>?(?:\s+[\"'][^\"']*[\"'])?\s*\)"  # (target "optional title")
 )
-REFERENCE_LINK = re.compile(r"^ {0,3}\[[^\]]+\]:\s*<?([^\s>]+)>?", re.M)
+REFERENCE_LINK = re.compile(r" {0,3}\[[^\]]+\]:\s*<?([^\s>]+)>?")
 HTML_SRC = re.compile(r"<(?:img|a)\s[^>]*(?:src|href)=[\"']([^\"']+)[\"']", re.I)
+
+
+def reference_definitions(body: str) -> list[tuple[int, str]]:
+    """``[name]: target`` lines. A definition cannot continue a paragraph, so it follows a blank
+    line, the page's start or another definition ("[-1, 1]: the ..." inside a paragraph is text).
+    """
+    found, starts_block = [], True
+    for no, line in enumerate(body.splitlines(), 1):
+        m = REFERENCE_LINK.match(line)
+        if m and starts_block:
+            found.append((no, m.group(1)))
+            continue
+        starts_block = not line.strip()
+    return found
 
 
 def link_targets(text: str) -> list[tuple[int, str]]:
     body = prose(text)
-    found = []
-    for pattern in (INLINE_LINK, REFERENCE_LINK, HTML_SRC):
+    found = reference_definitions(body)
+    for pattern in (INLINE_LINK, HTML_SRC):
         for m in pattern.finditer(body):
             found.append((body.count("\n", 0, m.start()) + 1, m.group(1)))
     return sorted(found)
@@ -447,14 +461,15 @@ def test_a_missing_file_or_image_fails(tmp_path):
         "[`code` text](missing%20file.md) and `[not a link](nowhere.md)` and [top](#top)\n"
         "```\n[in a block](nowhere-either.md)\n```\n"
         '<img src="also/gone.png">\n'
-        "[ref]: ref/gone.md\n"
+        "\n[ref]: ref/gone.md\n"
+        "a sentence that ends\n[-1, 1]: is a range, not a link definition\n"
     )
     errors, checked = check_links([page])
     assert errors == [
         "page.md:1: link to images/gone.png: no such file",
         "page.md:2: link to missing%20file.md: no such file",
         "page.md:6: link to also/gone.png: no such file",
-        "page.md:7: link to ref/gone.md: no such file",
+        "page.md:8: link to ref/gone.md: no such file",
     ]
     assert checked == 5
 
