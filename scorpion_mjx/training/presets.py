@@ -37,10 +37,13 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     selection seed at 4.26M / 8.52M / 6.39M env steps, 418 s (cold compile, 272 s) / 301 s /
     235 s (compile cache warm, 30 s) into the run, and 25+25 / 25+25 / 24+25 of 25 on the two
     unseen seeds (docs/results.md). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
-    Budget: 12.78M env steps in 6 intervals of 2.13M (those runs' eval interval; they stopped at
-    their wall budgets by 12.78M), i.e. ~300 s of training, ~100 s of evals and 30-270 s of
-    compile on one H100. The final checkpoint is not always the best (seed 2: 24 / 25 at 6.39M,
-    23 / 25 at 12.78M on the selection seed); ``python -m scorpion_mjx.evaluation.sweep`` picks.
+    Until 2026-12-17 its budget was 12.78M env steps in 6 intervals of 2.13M (those runs' eval
+    interval; they stopped at their wall budgets by 12.78M), i.e. ~300 s of training, ~100 s of
+    evals and 30-270 s of compile on one H100. Since then it checkpoints every 4 updates, checks
+    each checkpoint against the criterion in C MuJoCo while it trains, and stops at the first
+    that meets it (the fields below say so). The final checkpoint is not always the best (seed
+    2: 24 / 25 at 6.39M, 23 / 25 at 12.78M on the selection seed); ``python -m
+    scorpion_mjx.evaluation.sweep`` picks.
     ``python train.py`` uses this preset where JAX sees an accelerator.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
