@@ -18,8 +18,8 @@ import pytest
 from markers import needs_warp
 
 from scorpion_mjx.bench import __main__ as cli
+from scorpion_mjx.bench import common, options, report
 from scorpion_mjx.bench import engines as E
-from scorpion_mjx.bench import report
 
 HAVE_PYBULLET = importlib.util.find_spec("pybullet") is not None
 
@@ -50,7 +50,7 @@ def assert_sane(rec: dict, engine: str, num_envs: int) -> None:
     assert rec["nan_count"] == 0
     assert rec["compile_s"] >= 0
     assert rec["peak_mem_bytes"] > 0
-    for key in E.REQUIRED_FIELDS:
+    for key in common.REQUIRED_FIELDS:
         assert key in rec, key
     assert report.validate_record(rec) == []
     json.dumps(rec)  # serialisable as is
@@ -60,7 +60,7 @@ def assert_sane(rec: dict, engine: str, num_envs: int) -> None:
 # engines
 # ----------------------------------------------------------------------------------------
 def test_mujoco_rollout_engine_all_cores_and_one():
-    for threads in (E.cpu_count(), 1):
+    for threads in (common.cpu_count(), 1):
         rec = quick_case("mujoco", num_envs=3, threads=threads)
         assert_sane(rec, "mujoco", 3)
         assert rec["threads"] == threads
@@ -153,17 +153,17 @@ def test_failure_becomes_a_record():
 
 
 def test_oom_classification():
-    assert E.is_oom(RuntimeError("RESOURCE_EXHAUSTED: Out of memory allocating 1GiB"))
-    assert not E.is_oom(ValueError("shapes do not match"))
+    assert common.is_oom(RuntimeError("RESOURCE_EXHAUSTED: Out of memory allocating 1GiB"))
+    assert not common.is_oom(ValueError("shapes do not match"))
 
 
 def test_action_stream_is_seeded_and_in_range():
-    a, b = E.action_table(0), E.action_table(0)
+    a, b = common.action_table(0), common.action_table(0)
     np.testing.assert_array_equal(a, b)
-    assert a.shape == (E.ACTION_PERIOD, E.ACTION_ENVS, 3)
+    assert a.shape == (common.ACTION_PERIOD, common.ACTION_ENVS, 3)
     assert a.min() >= -1 and a.max() <= 1
-    assert not np.array_equal(a, E.action_table(1))
-    np.testing.assert_array_equal(E.actions_at(a, 65, 300)[257], a[1, 1])
+    assert not np.array_equal(a, common.action_table(1))
+    np.testing.assert_array_equal(common.actions_at(a, 65, 300)[257], a[1, 1])
 
 
 def test_ppo_config_layout():
@@ -211,10 +211,10 @@ def test_cli_sweep_logic():
     args = cli.build_parser().parse_args(["--engine-num-envs", "mujoco=64,8"])
     assert cli.sizes_for("mujoco", args, "cpu") == [8, 64]
     assert cli.sizes_for("mjx", args, "gpu")[-1] == 131072
-    assert cli.sizes_for("pybullet", args, "cpu") == sorted({1, E.cpu_count()})
+    assert cli.sizes_for("pybullet", args, "cpu") == sorted({1, common.cpu_count()})
     quick = cli.build_parser().parse_args(["--quick"])
     assert cli.sizes_for("mjx", quick, "cpu") == [2]
-    assert cli.thread_variants("mujoco", args) == sorted({E.cpu_count(), 1}, reverse=True)
+    assert cli.thread_variants("mujoco", args) == sorted({common.cpu_count(), 1}, reverse=True)
     assert cli.parse_engines("mujoco,mjx", ppo=True) == ["mujoco", "mjx", "ppo"]  # as given
     with pytest.raises(SystemExit):
         cli.parse_engines("mjx,bogus", ppo=False)
@@ -242,7 +242,7 @@ def test_cli_help_runs():
 # ----------------------------------------------------------------------------------------
 def sample_records() -> list[dict]:
     def rec(engine, label, device, n, rate, status="ok", **kw):
-        r = E.base_record(engine, label, n, status=status)
+        r = common.base_record(engine, label, n, status=status)
         r.update(device=device, substeps=20, control_steps=20, compile_s=12.5)
         if status == "ok":
             r.update(physics_steps_per_s=rate, env_steps_per_s=rate / 20, nan_count=0)
@@ -259,7 +259,7 @@ def sample_records() -> list[dict]:
         rec("mujoco", "C MuJoCo rollout, 2 threads", cpu, 1, 2e4),
         rec("mujoco", "C MuJoCo rollout, 2 threads", cpu, 32, 5e4),
         rec("ppo", "Brax PPO training (mjx backend)", gpu, 8192, 6e5),
-        E.base_record("warp", "warp", 0, status="skipped", message="no warp here"),
+        common.base_record("warp", "warp", 0, status="skipped", message="no warp here"),
     ]
 
 
@@ -318,18 +318,18 @@ def test_cli_env_config_variant_is_recorded_and_labelled(tmp_path, capsys):
     assert rec["env_config"] == {"ls_iterations": 2}
     assert rec["label"] == "C MuJoCo rollout, 1 thread [ls_iterations=2]"
     # the override reaches the simulated model
-    phys = E.make_bench_env("mujoco", None, nthread=1, ls_iterations=2).physics
+    phys = common.make_bench_env("mujoco", None, nthread=1, ls_iterations=2).physics
     assert phys.mj_model.opt.ls_iterations == 2
 
 
 def test_xla_flags_are_recorded_and_named_in_the_tables(monkeypatch):
     monkeypatch.setenv("XLA_FLAGS", "--xla_gpu_triton_gemm_any=true")
-    rec = E.base_record("mjx", "MJX env step", 16)
+    rec = common.base_record("mjx", "MJX env step", 16)
     assert rec["xla_flags"] == "--xla_gpu_triton_gemm_any=true"
     rec.update(physics_steps_per_s=1e5, env_steps_per_s=5e3, substeps=20)
     assert "MJX env step [XLA_FLAGS=--xla_gpu_triton_gemm_any=true]" in report.format_table([rec])
     monkeypatch.delenv("XLA_FLAGS")
-    plain = E.base_record("mjx", "MJX env step", 16)
+    plain = common.base_record("mjx", "MJX env step", 16)
     assert plain["xla_flags"] is None and "XLA_FLAGS" not in report.format_table([plain])
 
 
@@ -346,7 +346,7 @@ def test_cli_model_variant_is_named_in_the_label(tmp_path):
 
 
 def test_env_config_parser_types_each_key():
-    got = cli.parse_env_config(
+    got = options.parse_env_config(
         ["ls_iterations=4", "solver_iterations= 2", "integrator=euler", "jacobian=sparse"]
     )
     assert got == {

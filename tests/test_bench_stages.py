@@ -9,14 +9,14 @@ import pytest
 from markers import needs_warp
 from mujoco import mjx
 
+from scorpion_mjx.bench import common, stages
 from scorpion_mjx.bench import engines as E
-from scorpion_mjx.bench import stages
 
 pytestmark = pytest.mark.timeout(600)
 
 
 def test_stages_in_order_are_one_mjx_step():
-    env = E.make_bench_env("mjx")
+    env = common.make_bench_env("mjx")
     mx = env.physics.model
     state = env.reset(jax.random.PRNGKey(0))
     d = state.pipeline_state.replace(
@@ -112,14 +112,14 @@ def test_warp_batch_steps_as_the_env_physics_does():
     from scorpion_mjx.bench import warp_stages
 
     n = 4
-    env = E.make_bench_env("mjx", None, mjx_impl="warp", warp_worlds=n)
+    env = common.make_bench_env("mjx", None, mjx_impl="warp", warp_worlds=n)
     states = warp_stages.warm_states(env, n, seed=3, control_steps=1)
     _, m, d = warp_stages.warp_batch(env, states)
     for _ in range(env.substeps):
         mjw.step(m, d)
     wp.synchronize()
 
-    ps = E.walked_states(env, n, seed=3, control_steps=1).pipeline_state
+    ps = common.walked_states(env, n, seed=3, control_steps=1).pipeline_state
     expected = jax.jit(jax.vmap(env.physics.step))(ps, ps.ctrl)
     np.testing.assert_allclose(d.qpos.numpy(), np.asarray(expected.qpos), atol=2e-4)
     np.testing.assert_allclose(d.qvel.numpy(), np.asarray(expected.qvel), atol=2e-2)

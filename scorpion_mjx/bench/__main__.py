@@ -50,9 +50,9 @@ import time  # noqa: E402
 from datetime import UTC, datetime  # noqa: E402
 from typing import Any  # noqa: E402
 
+from scorpion_mjx.bench import common  # noqa: E402
 from scorpion_mjx.bench import engines as E  # noqa: E402
-from scorpion_mjx.envs.config import INTEGRATORS as E_INTEGRATORS  # noqa: E402
-from scorpion_mjx.envs.config import JACOBIANS as E_JACOBIANS  # noqa: E402
+from scorpion_mjx.bench.options import add_simulation_arguments, parse_env_config  # noqa: E402
 
 DEFAULT_SIZES = {
     "cpu": {
@@ -67,6 +67,8 @@ DEFAULT_SIZES = {
     },
 }
 DEFAULT_ENGINES = ["mjx", "mjx-raw", "mujoco", "mujoco-env", "pybullet", "warp", "warp-raw"]
+#: A worker prints its record on one stdout line after this marker.
+RESULT_PREFIX = "@@BENCH_RECORD@@ "
 NOISE = ("Failed to import warp", "Failed to import mujoco_warp")
 
 
@@ -89,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
             "engines: "
             + ", ".join(E.ENGINES)
             + " (ppo: with --ppo)\nrecords: "
-            + ", ".join(E.REQUIRED_FIELDS)
+            + ", ".join(common.REQUIRED_FIELDS)
         ),
     )
     ap.add_argument(
@@ -213,14 +215,14 @@ def probe_platform(timeout: float = 180.0) -> tuple[str, str]:
             env=dict(os.environ),
         ).stdout
     except (subprocess.TimeoutExpired, OSError):
-        return "cpu", E.cpu_device()
+        return "cpu", common.cpu_device()
     for line in out.splitlines():
         if line.startswith("@@"):
             plat, kind, n = (s.strip() for s in line[2:].split("|"))
             if plat == "cpu":
-                return "cpu", E.cpu_device()
+                return "cpu", common.cpu_device()
             return "gpu", kind + (f" (x{n})" if n != "1" else "")
-    return "cpu", E.cpu_device()
+    return "cpu", common.cpu_device()
 
 
 def child_env(engine: str, platform: str) -> dict[str, str]:
@@ -325,8 +327,8 @@ def _follow(
             continue
         if line is None:
             done = True
-        elif line.startswith(E.RESULT_PREFIX):
-            record = json.loads(line[len(E.RESULT_PREFIX) :])
+        elif line.startswith(RESULT_PREFIX):
+            record = json.loads(line[len(RESULT_PREFIX) :])
         elif not line.startswith(NOISE):
             tail = (tail + [line])[-20:]
             print("    " + line, flush=True)
@@ -345,7 +347,7 @@ def _follow(
         )
         if proc.returncode == -9 and not timed_out:
             msg += " (SIGKILL: probably out of host memory)"
-        record = E.base_record(case["engine"], case["engine"], case["num_envs"])
+        record = common.base_record(case["engine"], case["engine"], case["num_envs"])
         record.update(status=status, message=msg, control_steps=case.get("control_steps"))
     record["case_wall_s"] = wall
     return record, wall
@@ -363,7 +365,7 @@ def worker_main(spec: str) -> int:
     _watch_parent()
     case = json.loads(spec)
     rec = E.run_case(case)
-    print(E.RESULT_PREFIX + json.dumps(rec, default=str), flush=True)
+    print(RESULT_PREFIX + json.dumps(rec, default=str), flush=True)
     return 0
 
 
@@ -397,9 +399,9 @@ def sizes_for(engine: str, args: argparse.Namespace, platform: str) -> list[int]
     if engine == "pybullet":
         if args.quick:
             return [1]
-        base = {1, E.cpu_count()}
+        base = {1, common.cpu_count()}
         if args.num_envs:
-            base |= {n for n in args.num_envs if n <= E.cpu_count()}
+            base |= {n for n in args.num_envs if n <= common.cpu_count()}
         return sorted(base)
     if args.num_envs:
         return sorted(set(args.num_envs))
@@ -415,7 +417,7 @@ def thread_variants(engine: str, args: argparse.Namespace) -> list[int | None]:
     out = []
     for item in args.threads.split(","):
         item = item.strip()
-        n = E.cpu_count() if item in ("all", "") else int(item)
+        n = common.cpu_count() if item in ("all", "") else int(item)
         if n not in out:
             out.append(n)
     if engine == "mujoco-env" or args.quick:
@@ -451,64 +453,6 @@ def fmt_rate(x: Any) -> str:
     return "-" if not x else f"{x:,.0f}"
 
 
-#: EnvConfig fields a benchmark may override (simulation settings, not the task or waypoint):
-#: integer knobs and named choices.
-ENV_CONFIG_INTS = (
-    "solver_iterations",
-    "ls_iterations",
-    "warp_naconmax",
-    "warp_njmax",
-    "substep_unroll",
-    "substep_fusion",
-)
-ENV_CONFIG_CHOICES = {"integrator": E_INTEGRATORS, "jacobian": E_JACOBIANS}
-ENV_CONFIG_KEYS = ENV_CONFIG_INTS + tuple(ENV_CONFIG_CHOICES)
-
-
-def add_simulation_arguments(ap: argparse.ArgumentParser) -> None:
-    """``--model`` and ``--env-config`` (parsed by :func:`parse_env_config`), shared by the
-    benchmark and the stage profiler."""
-    ap.add_argument("--model", default=None, help="MJCF scene (default models/mjcf/scene.xml)")
-    ap.add_argument(
-        "--env-config",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scorpion_mjx.envs.EnvConfig simulation setting, one of "
-        f"{', '.join(ENV_CONFIG_KEYS)}, e.g. ls_iterations=8 or integrator=euler (repeatable; "
-        "stored in each record and in its label, so variants run one after another compare "
-        "in one report)",
-    )
-
-
-def parse_env_config(items: list[str]) -> dict[str, int | str]:
-    """``["ls_iterations=4", "integrator=euler"]`` -> ``{"ls_iterations": 4, "integrator":
-    "euler"}``; a clear ValueError otherwise."""
-    out: dict[str, int | str] = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        key, value = key.strip(), value.strip()
-        if not sep or key not in ENV_CONFIG_KEYS:
-            raise ValueError(
-                f"--env-config {item!r}: expected KEY=VALUE with KEY one of {ENV_CONFIG_KEYS}"
-            )
-        if key in ENV_CONFIG_CHOICES:
-            if value not in ENV_CONFIG_CHOICES[key]:
-                raise ValueError(
-                    f"--env-config {item!r}: {key} must be one of {ENV_CONFIG_CHOICES[key]}"
-                )
-            out[key] = value
-            continue
-        try:
-            number = int(value)
-        except ValueError:
-            raise ValueError(f"--env-config {item!r}: {key} must be an integer") from None
-        if number < 1:
-            raise ValueError(f"--env-config {item!r}: {key} must be >= 1")
-        out[key] = number
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -526,13 +470,13 @@ def main(argv: list[str] | None = None) -> int:
         platform, device = probe_platform()
     else:
         platform = args.platform
-        device = E.cpu_device() if platform == "cpu" else "gpu"
+        device = common.cpu_device() if platform == "cpu" else "gpu"
     engines = parse_engines(args.engines, args.ppo)
     control_steps = args.control_steps or (2 if args.quick else 20)
     min_time = args.min_time if args.min_time is not None else (0.0 if args.quick else 2.0)
     run_id = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
     print(
-        f"scorpion-bench: platform {platform} ({device}); host CPU {E.cpu_device()}; "
+        f"scorpion-bench: platform {platform} ({device}); host CPU {common.cpu_device()}; "
         f"engines {','.join(engines)}; {control_steps} control steps per call; "
         f"NPROC={os.environ.get('NPROC')}",
         flush=True,
@@ -585,7 +529,7 @@ def _sweep(
         why = E.unavailable(engine, args.ppo_backend)
         if why:
             print(f"[{engine}] skipped: {why}", flush=True)
-            rec = E.base_record(engine, engine, 0, status="skipped", message=why)
+            rec = common.base_record(engine, engine, 0, status="skipped", message=why)
             rec["run_id"] = run_id
             records.append(rec)
             write_out(args.out, records)
@@ -627,7 +571,7 @@ def _sweep(
                 tag = f"[{engine}{'' if threads is None else f' x{threads}'} num_envs={n}]"
                 if stop:
                     print(f"{tag} skipped: {stop}", flush=True)
-                    rec = E.base_record(engine, engine, n, status="skipped", message=stop)
+                    rec = common.base_record(engine, engine, n, status="skipped", message=stop)
                     rec.update(threads=threads, control_steps=case.get("control_steps"))
                 else:
                     cs_txt = f", {case['control_steps']} control steps" if engine != "ppo" else ""

@@ -347,7 +347,7 @@ def run_pybullet(
 ) -> dict[str, Any]:
     import pybullet  # noqa: F401 - fail early if missing
 
-    from scorpion_mjx.bench.engines import (
+    from scorpion_mjx.bench.common import (
         ACTION_ENVS,
         base_record,
         control_table,

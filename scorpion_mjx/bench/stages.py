@@ -28,7 +28,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from scorpion_mjx.bench import engines as E
+from scorpion_mjx.bench import common, engines
+from scorpion_mjx.bench.options import add_simulation_arguments, parse_env_config
 
 #: The stages of ``mjx.forward`` + the integrator, in pipeline order, by the MJX function names.
 STAGES: tuple[str, ...] = (
@@ -121,9 +122,9 @@ def profile_stages(
     import jax
     from mujoco import mjx
 
-    env = E.make_bench_env("mjx", model_path, **(env_config or {}))
+    env = common.make_bench_env("mjx", model_path, **(env_config or {}))
     mx = env.physics.model
-    d = E.walked_states(env, num_envs, seed, warm_control_steps).pipeline_state
+    d = common.walked_states(env, num_envs, seed, warm_control_steps).pipeline_state
     jax.block_until_ready(d)
 
     def repeated(fn: Callable[[Any, Any], Any]) -> Callable[[Any], Any]:
@@ -141,8 +142,8 @@ def profile_stages(
 
         return run
 
-    rec: dict[str, Any] = E.base_record("mjx-stages", "MJX step stages", num_envs)
-    rec["device"], rec["platform"] = E.jax_device()
+    rec: dict[str, Any] = common.base_record("mjx-stages", "MJX step stages", num_envs)
+    rec["device"], rec["platform"] = common.jax_device()
     rec["env_config"] = dict(env_config or {})
     rec["model_path"] = str(model_path) if model_path else None
     rec["repeats"] = repeats
@@ -172,7 +173,9 @@ def profile_stages(
         stages.append(
             {"stage": name, "ms_per_step": 1e3 * seconds / repeats, "compile_s": compile_s}
         )
-        E.log(f"  {name:17s} {1e3 * seconds / repeats:8.3f} ms/step (compile {compile_s:.1f}s)")
+        common.log(
+            f"  {name:17s} {1e3 * seconds / repeats:8.3f} ms/step (compile {compile_s:.1f}s)"
+        )
         x = jax.jit(jax.vmap(fn, in_axes=(None, 0)))(mx, x)  # the next stage's input
 
     t = time.perf_counter()
@@ -225,7 +228,7 @@ def markdown(records: list[dict[str, Any]]) -> str:
         return ""
     heads = []
     for r in records:
-        variant = E.variant_tags(r.get("env_config"), r.get("model_path"))
+        variant = common.variant_tags(r.get("env_config"), r.get("model_path"))
         m = r["model"]
         heads.append(
             f"{r['device']}, {r['num_envs']:,} envs, depth {m['tree_depth']}, "
@@ -258,8 +261,6 @@ def markdown(records: list[dict[str, Any]]) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from scorpion_mjx.bench.__main__ import add_simulation_arguments
-
     ap = argparse.ArgumentParser(
         prog="python -m scorpion_mjx.bench.stages",
         description=__doc__.split("\n\n")[1],
@@ -282,8 +283,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from scorpion_mjx.bench.__main__ import parse_env_config
-
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
@@ -304,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.impl == "warp":
         from scorpion_mjx.bench import warp_stages
 
-        why = E.unavailable("warp")
+        why = engines.unavailable("warp")
         if why:
             ap.error(why)
         try:

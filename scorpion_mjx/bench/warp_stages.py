@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from scorpion_mjx.bench import engines as E
+from scorpion_mjx.bench import common
 from scorpion_mjx.envs.physics_mjx import warp_iteration_budget_bits, warp_ready_model
 
 
@@ -57,7 +57,7 @@ def merge_traces(a: dict, b: dict) -> dict:
 def warm_states(env: Any, num_envs: int, seed: int, control_steps: int) -> dict[str, np.ndarray]:
     """qpos, qvel, ctrl (and act) of ``num_envs`` env starts walked ``control_steps`` steps
     under the benchmark's action stream, on MJX's Warp implementation (the env's own step)."""
-    d = E.walked_states(env, num_envs, seed, control_steps).pipeline_state
+    d = common.walked_states(env, num_envs, seed, control_steps).pipeline_state
     out = {k: np.asarray(getattr(d, k)) for k in ("qpos", "qvel", "ctrl", "act")}
     if not (np.isfinite(out["qpos"]).all() and np.isfinite(out["qvel"]).all()):
         raise RuntimeError("the warm-up rollout went non-finite; nothing to profile")
@@ -102,14 +102,14 @@ def profile_warp_stages(
             "(run it on a CUDA GPU, or profile MJX-JAX with --impl jax)"
         )
     cfg = {"mjx_impl": "warp", "warp_worlds": num_envs, **(env_config or {})}
-    env = E.make_bench_env("mjx", model_path, **cfg)
+    env = common.make_bench_env("mjx", model_path, **cfg)
     sizes = dict(env.physics.warp_sizes)
     states = warm_states(env, num_envs, seed, warm_control_steps)
 
     mj_model, m, d = warp_batch(env, states)
 
-    rec: dict[str, Any] = E.base_record("warp-stages", "MuJoCo Warp step stages", num_envs)
-    rec["device"], rec["platform"] = E.jax_device()
+    rec: dict[str, Any] = common.base_record("warp-stages", "MuJoCo Warp step stages", num_envs)
+    rec["device"], rec["platform"] = common.jax_device()
     rec["env_config"] = dict(env_config or {})
     rec["model_path"] = str(model_path) if model_path else None
     rec["warp_sizes"] = sizes
@@ -197,7 +197,7 @@ def markdown(records: list[dict[str, Any]], max_depth: int = 3) -> str:
     heads, cells = [], []
     order: list[str] = []
     for r in records:
-        variant = E.variant_tags(r.get("env_config"), r.get("model_path"))
+        variant = common.variant_tags(r.get("env_config"), r.get("model_path"))
         m = r["model"]
         heads.append(
             f"{r['device']}, {r['num_envs']:,} worlds, {m['iterations']}/{m['ls_iterations']} it"

@@ -22,7 +22,7 @@ from typing import Any  # noqa: E402
 import numpy as np  # noqa: E402
 
 from scorpion_mjx import task  # noqa: E402
-from scorpion_mjx.evaluation.protocols import Controller, Rollout, sample_targets  # noqa: E402
+from scorpion_mjx.evaluation.rollout import Controller, Rollout, sample_targets  # noqa: E402
 
 
 def simulate_mjx(
@@ -35,7 +35,7 @@ def simulate_mjx(
     progress: bool = True,
     desc: str = "runs",
 ) -> Rollout:
-    """Run all starts at once in MJX; same outputs as ``protocols.simulate_mujoco``.
+    """Run all starts at once in MJX; same outputs as ``mujoco_engine.simulate_mujoco``.
 
     Uses the project's MJX environment (``scorpion_mjx.envs.make_env(backend="mjx")``:
     ``reset_to``, ``set_target``, ``step`` under ``jit(vmap(...))``), so evaluation steps the

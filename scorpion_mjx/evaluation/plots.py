@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from scorpion_mjx.evaluation.protocols import Rollout  # noqa: E402
+from scorpion_mjx.evaluation.rollout import Rollout  # noqa: E402
 from scorpion_mjx.figures import save_figure  # noqa: E402
 
 
