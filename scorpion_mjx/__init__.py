@@ -2,6 +2,10 @@
 
 __version__ = "0.1.0"
 
+from scorpion_mjx import quiet_mjx  # noqa: E402
+
+quiet_mjx.install()  # before any entry point imports MJX: no "Failed to import warp" notices
+
 
 def _register_gymnasium_envs() -> None:
     """Register ``scorpion_mjx/ScorpionNav-v0`` when gymnasium is installed (lazy entry point,

@@ -69,7 +69,6 @@ DEFAULT_SIZES = {
 DEFAULT_ENGINES = ["mjx", "mjx-raw", "mujoco", "mujoco-env", "pybullet", "warp", "warp-raw"]
 #: A worker prints its record on one stdout line after this marker.
 RESULT_PREFIX = "@@BENCH_RECORD@@ "
-NOISE = ("Failed to import warp", "Failed to import mujoco_warp")
 
 
 def _ints(text: str) -> list[int]:
@@ -329,7 +328,7 @@ def _follow(
             done = True
         elif line.startswith(RESULT_PREFIX):
             record = json.loads(line[len(RESULT_PREFIX) :])
-        elif not line.startswith(NOISE):
+        else:  # MJX's absent-Warp notices are dropped at the source (scorpion_mjx.quiet_mjx)
             tail = (tail + [line])[-20:]
             print("    " + line, flush=True)
     try:
