@@ -6,14 +6,24 @@ registered there when gymnasium is installed) and wraps :class:`ScorpionNavEnv` 
 limit, ``terminated`` only invalid physics (NaN or a flipped body), whose step is charged the
 worst-case remaining return (``task.termination_penalty``).
 
-``render_mode="rgb_array"`` renders with ``mujoco.Renderer``; headless machines need
-``MUJOCO_GL=egl`` (or ``osmesa``) set before ``mujoco`` is imported.
+Observations are float32 (the convention of Stable-Baselines3 and CleanRL). ``info`` of every
+step holds ``is_success``: the base is within the paper's convergence margin
+(``evaluation.metrics.MARGIN_CM``, 5 cm) of the waypoint, so at an episode's last step it says
+whether the final distance is inside the margin (what SB3's ``EvalCallback`` reports as the
+success rate). An action must have the action space's shape; non-finite entries count as 0
+(``info["bad_action_entries"]``, and one warning per env).
+
+``render_mode="rgb_array"`` renders with ``mujoco.Renderer``; on a headless Linux without
+``MUJOCO_GL`` the first working backend of EGL and OSMesa is chosen by itself
+(``evaluation.video.make_renderer``), and where none works every ``render()`` raises the same
+RuntimeError. See docs/gymnasium.md.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import warnings
 from typing import Any
 
 import gymnasium as gym
@@ -21,6 +31,7 @@ import numpy as np
 from gymnasium import spaces
 
 from scorpion_mjx import task
+from scorpion_mjx.evaluation.metrics import MARGIN_CM
 from scorpion_mjx.replay import BASE_BODY, ReplayEnv
 
 ENV_ID = "scorpion_mjx/ScorpionNav-v0"
@@ -37,6 +48,7 @@ def _observation_bounds(cfg: task.TaskConfig) -> tuple[np.ndarray, np.ndarray]:
         high = np.array([inf, inf, math.pi, math.pi / 2, math.pi])
     else:
         high = np.array([inf, inf, math.pi, math.pi / 2, 1.0, 1.0])
+    high = high.astype(np.float32)  # float32 observations (SB3, CleanRL)
     return -high, high
 
 
@@ -63,7 +75,7 @@ class ScorpionNavEnv(gym.Env):
         self.cfg = self.sim.cfg
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.cfg.control_dt)))
         low, high = _observation_bounds(self.cfg)
-        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(self.cfg.action_size,), dtype=np.float32)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r}; supported: rgb_array")
@@ -71,10 +83,29 @@ class ScorpionNavEnv(gym.Env):
         self._size = (width, height)
         self._renderer = None
         self._camera = None
+        self._warned_bad_action = False
 
     def _obs(self, obs: np.ndarray) -> np.ndarray:
         # Angles from arctan2/arcsin are within the bounds up to rounding; keep them inside.
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        space = self.observation_space
+        return np.clip(np.asarray(obs, dtype=np.float32), space.low, space.high)
+
+    def _action(self, action: Any) -> np.ndarray:
+        """``action`` as a float array of the action space's shape, or a ValueError saying so."""
+        space = self.action_space
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(
+                f"action {action!r} is not numeric; expected an array in {space} "
+                "(left motor, right motor, tail)"
+            ) from exc
+        if a.shape != space.shape:
+            raise ValueError(
+                f"action of shape {a.shape} does not fit the action space {space}: "
+                f"expected shape {space.shape} (left motor, right motor, tail in [-1, 1])"
+            )
+        return a
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -95,7 +126,16 @@ class ScorpionNavEnv(gym.Env):
         return self._obs(obs), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        obs, reward, terminated, info = self.sim.step(action)
+        obs, reward, terminated, info = self.sim.step(self._action(action))
+        if info["bad_action_entries"] and not self._warned_bad_action:
+            self._warned_bad_action = True
+            warnings.warn(
+                f"ScorpionNavEnv: action {np.asarray(action).tolist()} has non-finite entries; "
+                "they count as 0 (info['bad_action_entries'] counts them; warned once per env)",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        info["is_success"] = bool(not terminated and info["distance_cm"] <= MARGIN_CM)
         return self._obs(obs), float(reward), bool(terminated), False, info
 
     def set_target(self, target_cm: Any) -> None:

@@ -33,6 +33,7 @@ def test_registered_with_time_limit():
     env = make()
     assert env.spec.max_episode_steps == 500
     assert env.observation_space.shape == (5,)
+    assert env.observation_space.dtype == np.float32
     assert env.action_space.shape == (3,)
     assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
     env.close()
@@ -53,6 +54,7 @@ def test_seeding_and_truncation():
     o1, i1 = env.reset(seed=5)
     o2, _ = env.reset(seed=5)
     np.testing.assert_array_equal(o1, o2)
+    assert o1.dtype == np.float32
     assert env.observation_space.contains(o1)
     o3, _ = env.reset(seed=6)
     assert not np.allclose(o1, o3)
@@ -62,8 +64,9 @@ def test_seeding_and_truncation():
         obs, r, terminated, truncated, info = env.step(env.action_space.sample())
         steps += 1
         total += r
-        assert env.observation_space.contains(obs)
+        assert env.observation_space.contains(obs) and obs.dtype == np.float32
         assert r == pytest.approx(-2e-3 * info["distance_cm"])
+        assert isinstance(info["is_success"], bool)
         if terminated or truncated:
             break
     assert steps == 500 and truncated and not terminated
@@ -95,6 +98,108 @@ def test_flip_terminates_not_truncates():
     obs, r, terminated, truncated, info = env.step(np.zeros(3, np.float32))
     assert terminated and not truncated and r < -1.0
     env.close()
+
+
+def test_wrong_action_shape_names_the_action_space():
+    env = make()
+    env.reset(seed=0)
+    for bad in (np.zeros(2), np.zeros((1, 3)), [0.0, 0.0, 0.0, 0.0]):
+        with pytest.raises(ValueError, match=r"does not fit the action space Box\(-1\.0, 1\.0"):
+            env.step(bad)
+    with pytest.raises(ValueError, match="not numeric; expected an array in Box"):
+        env.step(["left", "right", "tail"])
+    env.step(np.zeros(3))  # the env still steps after refusing
+    env.close()
+
+
+def test_non_finite_action_entries_warn_once_per_env():
+    env = make()
+    env.reset(seed=0)
+    with pytest.warns(RuntimeWarning, match="non-finite entries; they count as 0") as record:
+        _, _, _, _, info = env.step(np.array([np.nan, 0.0, np.inf]))
+        assert info["bad_action_entries"] == 2
+        _, _, _, _, info = env.step(np.array([np.nan, 0.0, 0.0]))
+        assert info["bad_action_entries"] == 1
+    assert len([w for w in record if w.category is RuntimeWarning]) == 1
+    env.close()
+    other = make()
+    other.reset(seed=0)
+    with pytest.warns(RuntimeWarning, match="non-finite"):
+        other.step(np.array([0.0, -np.inf, 0.0]))
+    other.close()
+
+
+def test_is_success_is_the_final_distance_inside_the_evaluation_margin():
+    from scorpion_mjx.evaluation.metrics import MARGIN_CM
+
+    env = make(max_episode_steps=5)
+    for start, expected in (((0.0, 0.0), True), ((60.0, -40.0), False)):
+        env.reset(seed=0, options={"start_xy_cm": start, "yaw": 0.0})
+        done = False
+        while not done:  # standing still: the distance stays where it started
+            _, _, terminated, truncated, info = env.step(np.zeros(3, np.float32))
+            done = terminated or truncated
+        assert truncated and info["is_success"] is expected, info
+        assert (info["distance_cm"] <= MARGIN_CM) is expected
+    env.close()
+
+
+RENDER_TWICE = f"""
+import gymnasium as gym, scorpion_mjx
+env = gym.make("{ENV_ID}", model_path={str(MODEL)!r}, render_mode="rgb_array",
+               width=64, height=48)
+env.reset(seed=0)
+for attempt in range(2):
+    try:
+        img = env.render()
+        print("rendered", img.shape, img.dtype, flush=True)
+    except RuntimeError as exc:
+        print("error", exc, flush=True)
+env.close()
+print("exit")
+"""
+
+
+def _render_twice(env: dict[str, str], prelude: str = "") -> list[str]:
+    p = subprocess.run(
+        [sys.executable, "-c", prelude + RENDER_TWICE],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
+    assert p.returncode == 0, f"exit {p.returncode}: {p.stdout[-1000:]} {p.stderr[-2000:]}"
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith(("rendered", "error"))]
+    assert len(lines) == 2 and "exit" in p.stdout, p.stdout
+    return lines
+
+
+def _headless_env() -> dict[str, str]:
+    return {
+        k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")
+    }
+
+
+def test_render_without_mujoco_gl_picks_a_headless_backend_or_fails_the_same_way_twice():
+    """No MUJOCO_GL and no display: EGL or OSMesa by itself; where neither works, the same
+    clear error on every attempt, and the process lives on."""
+    first, second = _render_twice(_headless_env())
+    if first.startswith("rendered"):
+        assert first == second == "rendered (48, 64, 3) uint8"
+    else:
+        assert first == second and "no headless OpenGL backend works" in first
+
+
+def test_a_failed_renderer_is_not_retried():
+    """The abort of mujoco 4.1: a second MjrContext after one failed without a GL context.
+    The probe is bypassed so that the first attempt really fails inside this process."""
+    env = {**_headless_env(), "MUJOCO_GL": "glfw", "DISPLAY": ":4242"}
+    prelude = (
+        "from scorpion_mjx.evaluation import video\n"
+        "video._probed = lambda backend: (True, 'probe bypassed')\n"
+    )
+    first, second = _render_twice(env, prelude)
+    assert first == second and first.startswith("error cannot create a MuJoCo renderer"), first
 
 
 def _gl_backend() -> tuple[str | None, str]:

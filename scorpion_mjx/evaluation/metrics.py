@@ -12,6 +12,11 @@ from typing import Any
 
 import numpy as np
 
+#: The paper's convergence margin: a run converges within this distance of the waypoint (cm).
+MARGIN_CM = 5.0
+#: ... staying inside it over this last stretch of the run (s).
+WINDOW_S = 10.0
+
 
 def _finite_or_none(x: float) -> float | None:
     return float(x) if x is not None and math.isfinite(float(x)) else None
@@ -25,7 +30,7 @@ def run_metrics(
     dist_cm: np.ndarray,
     control_dt: float,
     margin_cm: float,
-    window_s: float = 10.0,
+    window_s: float = WINDOW_S,
 ) -> dict[str, Any]:
     """Metrics of one run from its distance trace ``dist_cm`` (steps + 1,), sample 0 = start.
 

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from scorpion_mjx import task
-from scorpion_mjx.evaluation import protocols
+from scorpion_mjx.evaluation import metrics, protocols
 
 REPORT_NAME = "report.json"
 CONTROLLERS: tuple[str, ...] = ("policy", "heading")
@@ -195,8 +195,8 @@ def evaluate_controller(
     runs: int = 25,
     steps: int = 1000,
     seed: int = 0,
-    margin_cm: float = 5.0,
-    window_s: float = 10.0,
+    margin_cm: float = metrics.MARGIN_CM,
+    window_s: float = metrics.WINDOW_S,
     engine: str = "mujoco",
     shift_phase_s: float = 200.0,
     progress: bool = True,
@@ -257,8 +257,8 @@ def run_evaluation(
     runs: int = 25,
     steps: int = 1000,
     seed: int = 0,
-    margin_cm: float = 5.0,
-    window_s: float = 10.0,
+    margin_cm: float = metrics.MARGIN_CM,
+    window_s: float = metrics.WINDOW_S,
     engine: str = "mujoco",
     shift_phase_s: float = 200.0,
     out_dir: str | os.PathLike | None = None,

@@ -1,15 +1,26 @@
 """Headless video of one evaluation run (MP4 through imageio-ffmpeg, GIF as the fallback).
 
-MuJoCo picks its OpenGL backend from ``MUJOCO_GL`` when ``mujoco`` is first imported. On a
-headless machine that must be ``egl`` (GPU/EGL) or ``osmesa`` (software); ``choose_gl_backend``
-probes them in a subprocess and sets the variable, and must run before ``import mujoco``.
+MuJoCo picks its OpenGL backend from ``MUJOCO_GL`` when ``mujoco`` is first imported; without
+it, Linux gets GLFW, which needs a display. On a headless machine the backend must be ``egl``
+(GPU/EGL) or ``osmesa`` (software). ``choose_gl_backend`` probes them in a subprocess and sets
+the variable, for a process that has not imported ``mujoco`` yet (``evaluate.py --video``).
+:func:`make_renderer` serves one that has (the Gymnasium env): on a headless Linux without
+``MUJOCO_GL`` it probes the same way and makes the renderer's context with the first backend
+that works. A renderer that cannot be made fails with one clear error, and every later
+attempt in the process fails with the same error without calling into MuJoCo again: a second
+``MjrContext`` after a failed one aborts the process (``__cxa_guard_acquire detected recursive
+initialization``, mujoco 4.1).
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
 import subprocess
 import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -56,28 +67,125 @@ def choose_gl_backend() -> tuple[str | None, str]:
     if preset:
         ok, why = probe_gl_backend(preset)
         return (preset, why) if ok else (None, f"preset {why}")
+    backend, why = choose_headless_backend()
+    if backend is not None:
+        os.environ["MUJOCO_GL"] = backend
+        if backend == "osmesa":
+            os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+    return backend, why
+
+
+#: Set once a renderer could not be made: later attempts raise it again (see the docstring).
+_RENDER_ERROR: str | None = None
+#: Modules holding each backend's ``GLContext`` in the mujoco package.
+_CONTEXT_MODULES = {"egl": "mujoco.egl", "osmesa": "mujoco.osmesa", "glfw": "mujoco.glfw"}
+
+
+def needs_headless_backend(environ: Any = None) -> bool:
+    """Linux without ``MUJOCO_GL`` and without a display: GLFW (MuJoCo's default) cannot work."""
+    environ = os.environ if environ is None else environ
+    return (
+        sys.platform.startswith("linux")
+        and not environ.get("MUJOCO_GL")
+        and not environ.get("DISPLAY")
+        and not environ.get("WAYLAND_DISPLAY")
+    )
+
+
+def _render_error(why: str) -> RuntimeError:
+    global _RENDER_ERROR
+    _RENDER_ERROR = (
+        f"cannot create a MuJoCo renderer: {why.rstrip('.')}. On a headless machine install "
+        "EGL (a GPU driver, or Mesa's libegl1) or OSMesa (libosmesa6), or set MUJOCO_GL=egl "
+        "or osmesa before starting Python"
+    )
+    return RuntimeError(_RENDER_ERROR)
+
+
+def _context_class(backend: str) -> Any:
+    import importlib
+
+    return importlib.import_module(_CONTEXT_MODULES[backend]).GLContext
+
+
+def make_renderer(model: Any, width: int, height: int) -> Any:
+    """A ``mujoco.Renderer``, with a headless backend chosen where MuJoCo's default can't work.
+
+    ``MUJOCO_GL`` set: that backend, probed first in a subprocess. Unset on a headless Linux:
+    the first of :data:`GL_BACKENDS` that renders in a subprocess. Otherwise MuJoCo's default.
+    """
+    if _RENDER_ERROR is not None:
+        raise RuntimeError(_RENDER_ERROR)
+    import mujoco
+
+    backend = os.environ.get("MUJOCO_GL", "").strip().lower() or None
+    if needs_headless_backend():
+        backend, why = _probed_headless_backend()
+        if backend is None:
+            raise _render_error(why)
+    elif backend is not None:
+        ok, why = _probed(backend)
+        if not ok:
+            raise _render_error(why)
+    try:
+        cls = _context_class(backend) if backend in _CONTEXT_MODULES else None
+    except Exception as exc:  # noqa: BLE001 - e.g. PyOpenGL already set up for another platform
+        raise _render_error(f"MUJOCO_GL={backend}: {type(exc).__name__}: {exc}") from exc
+    try:
+        with _renderer_context_class(cls):
+            return mujoco.Renderer(model, height=height, width=width)
+    except ValueError:
+        raise  # a size larger than the model's offscreen buffer: not a GL failure
+    except Exception as exc:  # noqa: BLE001 - any GL failure gets the same advice
+        raise _render_error(f"{type(exc).__name__}: {exc}") from exc
+
+
+@functools.cache
+def _probed(backend: str) -> tuple[bool, str]:
+    return probe_gl_backend(backend)
+
+
+@functools.cache
+def _probed_headless_backend() -> tuple[str | None, str]:
+    return choose_headless_backend()
+
+
+def choose_headless_backend() -> tuple[str | None, str]:
+    """The first of :data:`GL_BACKENDS` that renders (probed in subprocesses), and why."""
     reasons = []
     for b in GL_BACKENDS:
         ok, why = probe_gl_backend(b)
         if ok:
-            os.environ["MUJOCO_GL"] = b
-            if b == "osmesa":
-                os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
             return b, why
         reasons.append(why)
     return None, "no headless OpenGL backend works: " + "; ".join(reasons)
 
 
-def make_renderer(model: Any, width: int, height: int) -> Any:
+_SWAP_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _renderer_context_class(cls: Any) -> Iterator[None]:
+    """Makes ``mujoco.Renderer`` create its GL context from ``cls`` (None: leave it alone).
+
+    The renderer reads ``GLContext`` from its ``gl_context`` module when it is constructed
+    (mujoco 4.1): it is swapped in for that call only, under a lock.
+    """
+    if cls is None:
+        yield
+        return
     import mujoco
 
-    try:
-        return mujoco.Renderer(model, height=height, width=width)
-    except Exception as exc:  # noqa: BLE001 - any GL failure gets the same advice
-        raise RuntimeError(
-            f"cannot create a MuJoCo renderer ({exc}); on a headless machine set "
-            "MUJOCO_GL=egl or MUJOCO_GL=osmesa before starting Python"
-        ) from exc
+    module = getattr(sys.modules[mujoco.Renderer.__module__], "gl_context", None)
+    if module is None or not hasattr(module, "GLContext"):
+        raise RuntimeError("this mujoco's Renderer has no gl_context.GLContext to set")
+    with _SWAP_LOCK:
+        saved = module.GLContext
+        module.GLContext = cls
+        try:
+            yield
+        finally:
+            module.GLContext = saved
 
 
 def tracking_camera(base_body_id: int, distance: float = 1.2) -> Any:
@@ -92,9 +200,14 @@ def tracking_camera(base_body_id: int, distance: float = 1.2) -> Any:
     return cam
 
 
-def add_target_marker(scene: Any, target_cm: Any, radius_m: float = 0.05) -> None:
-    """Draw the waypoint as a translucent red disc on the floor (radius: the 5 cm margin)."""
+def add_target_marker(scene: Any, target_cm: Any, radius_m: float | None = None) -> None:
+    """Draw the waypoint as a translucent red disc on the floor (radius: the margin)."""
     import mujoco
+
+    from scorpion_mjx.evaluation.metrics import MARGIN_CM
+
+    if radius_m is None:
+        radius_m = MARGIN_CM / 100.0
 
     if scene.ngeom >= scene.maxgeom:
         return
