@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from scorpion_mjx.export.formats import ExportError
+from scorpion_mjx.export.errors import ExportError
 from scorpion_mjx.export.metadata import deployment_metadata, describe
 from scorpion_mjx.policy import Policy
 

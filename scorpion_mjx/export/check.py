@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from scorpion_mjx.export.formats import ExportError
+from scorpion_mjx.export.errors import ExportError
 from scorpion_mjx.policy import Policy
 
 #: Largest |exported - Policy| accepted per action entry.

@@ -10,15 +10,12 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
+from scorpion_mjx.export.errors import ExportError
 from scorpion_mjx.policy import Policy
 
 #: Format name -> the file suffix it is written with by default.
 SUFFIXES: dict[str, str] = {"npz": ".npz", "onnx": ".onnx", "c": ".h"}
 FORMATS: tuple[str, ...] = tuple(SUFFIXES)
-
-
-class ExportError(ValueError):
-    """An export that cannot be done: unknown format, unwritable path, missing package."""
 
 
 def check_format(fmt: str) -> str:

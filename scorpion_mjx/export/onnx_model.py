@@ -18,7 +18,7 @@ import json
 import numpy as np
 
 import scorpion_mjx
-from scorpion_mjx.export.formats import ExportError
+from scorpion_mjx.export.errors import ExportError
 from scorpion_mjx.export.metadata import deployment_metadata, describe
 from scorpion_mjx.policy import Policy
 
