@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from scorpion_mjx import task
-from scorpion_mjx.evaluation import protocols
+from scorpion_mjx.evaluation import metrics, mujoco_engine, protocols
 
 REPORT_NAME = "report.json"
 #: The gaits of ``bullet_replay.gait_check``, in print order.
@@ -197,8 +197,8 @@ def evaluate_controller(
     runs: int = 25,
     steps: int = 1000,
     seed: int = 0,
-    margin_cm: float = 5.0,
-    window_s: float = 10.0,
+    margin_cm: float = metrics.MARGIN_CM,
+    window_s: float = metrics.WINDOW_S,
     engine: str = "mujoco",
     shift_phase_s: float = 200.0,
     progress: bool = True,
@@ -268,8 +268,8 @@ def run_evaluation(
     runs: int = 25,
     steps: int = 1000,
     seed: int = 0,
-    margin_cm: float = 5.0,
-    window_s: float = 10.0,
+    margin_cm: float = metrics.MARGIN_CM,
+    window_s: float = metrics.WINDOW_S,
     engine: str = "mujoco",
     shift_phase_s: float = 200.0,
     out_dir: str | os.PathLike | None = None,
@@ -431,9 +431,9 @@ def gait_checks(
 
     out = {}
     for name in dict.fromkeys(("mujoco", engine)):
-        if name not in protocols.STEPPED_ENGINES:
+        if name not in mujoco_engine.STEPPED_ENGINES:
             continue
-        env = protocols.make_replay_env(name, model_path, cfg, scenario, bullet_settings)
+        env = mujoco_engine.make_replay_env(name, model_path, cfg, scenario, bullet_settings)
         try:
             out[name] = gait_check(env, seconds)
         finally:
@@ -475,7 +475,7 @@ def _video(
             row["start_yaw_rad"],
             targets,
             out / name,
-            engine=engine if engine in protocols.STEPPED_ENGINES else "mujoco",
+            engine=engine if engine in mujoco_engine.STEPPED_ENGINES else "mujoco",
             bullet_settings=bullet_settings,
         )
     except RuntimeError as exc:

@@ -26,9 +26,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-#: Seeds of the start draws (numpy), distinct from evaluate.py's default seed 0.
-SELECT_SEED = 1
-REPORT_SEEDS = (2, 3)
+from scorpion_mjx.evaluation.selection import (  # noqa: F401 - re-exported: the sweep's API
+    REPORT_SEEDS,
+    SELECT_SEED,
+    SUMMARY_KEYS,
+    summarize_report,
+    sweep_protocol,
+)
 
 
 def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
@@ -60,27 +64,40 @@ def _progress_rows(run_dir: Path) -> dict[int, dict[str, float]]:
     return rows
 
 
-#: The per-seed figures a sweep (and a shipped policy's record) keeps of an evaluation report.
-SUMMARY_KEYS = (
-    "runs",
-    "converged",
-    "mean_final_error_cm",
-    "median_final_error_cm",
-    "max_final_error_cm",
-    "mean_time_to_margin_s",
-    "invalid_physics_runs",
-    "seed",
-)
-
-
-def summarize_report(report: dict[str, Any]) -> dict[str, Any]:
-    """The :data:`SUMMARY_KEYS` of a ``run_evaluation`` report."""
-    return {k: report.get(k) for k in SUMMARY_KEYS}
-
-
 def _rank(entry: dict[str, Any]) -> tuple[int, float]:
     """Sweep entries order by converged runs, then by lower mean final error."""
     return (entry["select"]["converged"], -entry["select"]["mean_final_error_cm"])
+
+
+def _criterion_check_entries(
+    run_dir: Path, out_dir: Path, protocol: dict[str, Any]
+) -> dict[int, dict]:
+    """Checkpoints training's own criterion check evaluated under this protocol, by step.
+
+    ``train.py --criterion-check`` evaluates checkpoints while it trains (training/criterion.py)
+    with the sweep's protocol and seed; those results are reused (their policy files copied
+    next to the sweep's) instead of evaluated again.
+    """
+    from scorpion_mjx.training.criterion import load_results
+
+    try:
+        checks = load_results(run_dir)
+    except (OSError, json.JSONDecodeError):
+        return {}
+    if not checks or checks.get("protocol") != protocol:
+        return {}
+    entries = {}
+    for c in checks.get("checks") or []:
+        src = Path(c.get("policy", ""))
+        if "select" not in c or not src.is_file():
+            continue
+        step = int(c["step"])
+        dst = out_dir / f"policy_{step:012d}.npz"
+        if not dst.is_file():
+            dst.write_bytes(src.read_bytes())
+        entries[step] = {"step": step, "checkpoint": None, "select": c["select"],
+                         "from_criterion_check": True}  # fmt: skip
+    return entries
 
 
 def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[int, dict]:
@@ -122,6 +139,7 @@ def sweep_run(
     stop_at_criterion: bool = False,
     min_step: int = 1,
     fresh: bool = False,
+    every_report_seed: bool = False,
     log: Any = print,
 ) -> dict[str, Any]:
     """Evaluate the run's checkpoints (oldest first); return and write the sweep's results.
@@ -129,10 +147,12 @@ def sweep_run(
     Checkpoints an earlier sweep of the run evaluated under the same protocol are taken from
     its ``sweep.json`` (``fresh=True`` evaluates all again); ``min_step`` skips evaluating
     earlier checkpoints, but earlier results already in ``sweep.json`` still count.
+    ``every_report_seed`` also evaluates every checkpoint on the report seeds (each entry's
+    ``report``): converged runs over env steps on starts neither training nor the selection
+    saw, for a curve of a run that never meets the criterion (3x the evaluations).
     """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
-    from scorpion_mjx.paths import model_digest
     from scorpion_mjx.training.checkpoints import CheckpointError, list_checkpoints
 
     run_dir = Path(run_dir).resolve()
@@ -148,20 +168,20 @@ def sweep_run(
         runs=runs, steps=steps, model_path=model_path, plots=False, progress=False,
         workers=workers,
     )  # fmt: skip
-    protocol = {
-        "runs": runs,
-        "steps": steps,
-        "select_seed": select_seed,
-        "model": str(Path(model_path).resolve()) if model_path else None,
-        # the model's contents, so an edited or regenerated model is evaluated again
-        "model_sha256": model_digest(model_path),
-    }
-    cached = {} if fresh else _cached_entries(out_dir, protocol, log)
+    protocol = sweep_protocol(runs, steps, select_seed, model_path)
+    cached = {}
+    if not fresh:
+        cached = _criterion_check_entries(run_dir, out_dir, protocol)
+        cached.update(_cached_entries(out_dir, protocol, log))
     entries: list[dict[str, Any]] = []
     for ckpt in ckpts:
         step = int(ckpt.name)
         entry = cached.pop(step, None)
         reused = entry is not None
+        if reused and entry.get("checkpoint") is None:  # from training's criterion check
+            row = progress.get(step, {})
+            entry.update(checkpoint=str(ckpt), wall_s=row.get("wall_s"),
+                         train_eval_final_distance_cm=row.get("final_distance_cm"))  # fmt: skip
         if not reused:
             policy_file = out_dir / f"policy_{step:012d}.npz"
             try:
@@ -178,6 +198,12 @@ def sweep_run(
                 "train_eval_final_distance_cm": row.get("final_distance_cm"),
                 "select": summarize_report(rep),
             }
+        if every_report_seed and "report" not in entry:
+            policy_file = out_dir / f"policy_{step:012d}.npz"
+            entry["report"] = [
+                summarize_report(run_evaluation(str(policy_file), seed=s, **common))
+                for s in report_seeds
+            ]
         entries.append(entry)
         sel = entry["select"]
         hit = sel["converged"] >= criterion
@@ -186,6 +212,12 @@ def sweep_run(
             f"{sel['converged']:>2}/{sel['runs']} converged, mean final "
             f"{sel['mean_final_error_cm']:6.2f} cm"
             + (" (earlier sweep)" if reused else "")
+            + (
+                "; report seeds "
+                + ", ".join(f"{r['converged']}/{r['runs']}" for r in entry["report"])
+                if "report" in entry
+                else ""
+            )
             + ("  <- criterion" if hit else "")
         )
         if hit and stop_at_criterion:
@@ -269,6 +301,10 @@ def main(argv: list[str] | None = None) -> int:
         "--fresh", action="store_true",
         help="evaluate every checkpoint again instead of reusing sweep.json's results",
     )  # fmt: skip
+    ap.add_argument(
+        "--every-report-seed", action="store_true",
+        help="also evaluate every checkpoint on the report seeds (a curve on unseen starts)",
+    )  # fmt: skip
     args = ap.parse_args(argv)
     from scorpion_mjx.training.checkpoints import CheckpointError
 
@@ -286,6 +322,7 @@ def main(argv: list[str] | None = None) -> int:
             stop_at_criterion=args.stop_at_criterion,
             min_step=args.min_step,
             fresh=args.fresh,
+            every_report_seed=args.every_report_seed,
         )
     except (CheckpointError, ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""Training configurations: one dataclass, three presets (``paper``, ``cpu``, ``smoke``).
+"""Training configurations: one dataclass, four presets (``paper``, ``fast``, ``cpu``, ``smoke``).
 
 Every field is a command-line option of ``train.py`` (``--num-envs`` for ``num_envs`` ...), so a
 preset is only a starting point.
@@ -22,30 +22,33 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     env contributes one unroll per update: 163,840 env steps per update, 4 epochs. 50M env steps
     = ~305 updates in 20 eval intervals; at the ~30k env steps/s measured for Brax PPO on the
     stand-in model on one H100 that is ~30 min of training (the paper trained ~6 h on a GTX
-    1080 Ti). Measured on one H100 with the real model (JAX 0.11.2): setup + compile + first
-    eval 185 s (164 s of it compiling). Measured on one H200 (JAX 0.11.2, fourth session), with
+    1080 Ti). Measured on one H100 with the real model (2026-12-14, JAX 0.11.2): setup + compile
+    + first eval 185 s (164 s of it compiling). Measured on one H200 (2026-12-14, JAX 0.11.2), with
     batch 256 x 32 minibatches (the same 8,192 sequences per update) and the heading-frame
     observation, i.e. the ``fast`` preset: 45.5k env steps/s over the training epochs. This
-    preset itself on one H100 (fifth session): 42.4k env steps/s, 205 s of compile (the cache
+    preset itself on one H100 (2026-12-14): 42.4k env steps/s, 205 s of compile (the cache
     held only the other preset's programs), eval return -108.9 -> -76.5 after 2.13M env steps.
 ``fast`` — ``paper`` with the ``heading_frame`` observation (the waypoint in the robot's heading
     frame, roll, pitch; no absolute yaw) and batch 256 x 32 minibatches; network, learning
     rate, discount and entropy are the paper's. The task is invariant to rotating the scene
     about the vertical; this observation is too, so the policy need not learn the rotation
-    from (x, y, yaw) itself. Measured on one H100 (fifth session, 13 evals of 2.13M env steps,
+    from (x, y, yaw) itself. Measured on one H100 (2026-12-14, 13 evals of 2.13M env steps,
     42.1-42.7k env steps/s): training seeds 0, 1 and 2 reached >= 24 / 25 on the sweep's
     selection seed at 4.26M / 8.52M / 6.39M env steps, 418 s (cold compile, 272 s) / 301 s /
     235 s (compile cache warm, 30 s) into the run, and 25+25 / 25+25 / 24+25 of 25 on the two
-    unseen seeds (README "Results"). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
-    Budget: 12.78M env steps in 6 intervals of 2.13M (those runs' eval interval; they stopped at
-    their wall budgets by 12.78M), i.e. ~300 s of training, ~100 s of evals and 30-270 s of
-    compile on one H100. The final checkpoint is not always the best (seed 2: 24 / 25 at 6.39M,
-    23 / 25 at 12.78M on the selection seed); ``python -m scorpion_mjx.evaluation.sweep`` picks.
+    unseen seeds (docs/results.md). Earlier, one H200 interval of 8.5M env steps: 21 and 19.
+    Until 2026-12-17 its budget was 12.78M env steps in 6 intervals of 2.13M (those runs' eval
+    interval; they stopped at their wall budgets by 12.78M), i.e. ~300 s of training, ~100 s of
+    evals and 30-270 s of compile on one H100. Since then it checkpoints every 4 updates, checks
+    each checkpoint against the criterion in C MuJoCo while it trains, and stops at the first
+    that meets it (the fields below say so). The final checkpoint is not always the best (seed
+    2: 24 / 25 at 6.39M, 23 / 25 at 12.78M on the selection seed); ``python -m
+    scorpion_mjx.evaluation.sweep`` picks.
     ``python train.py`` uses this preset where JAX sees an accelerator.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
-    in one hour it reached 17 / 25 where the paper's observation reached 2 / 25 (README,
-    "Comparing runs"). 64 envs, unroll 20, batch 64 x 8 minibatches = 512
+    in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
+    (docs/results.md, the observation study). 64 envs, unroll 20, batch 64 x 8 minibatches = 512
     sequences (8 unrolls per env per update): 10,240 env steps per update, 4 epochs. On the CPU
     the rollout batch size barely changes env steps/s (~350-600 measured here at 16-256 envs,
     20 physics substeps per env step at the first model's 5 ms timestep, under load from other
@@ -107,6 +110,23 @@ class TrainConfig:
     max_grad_norm: float | None = 1.0
     bootstrap_on_timeout: bool = False
     deterministic_eval: bool = True
+    #: Brax's own evals at each eval interval (``num_eval_envs`` MJX episodes on the
+    #: accelerator). Off, every interval still writes a checkpoint (and logs training
+    #: metrics), and the run learns of the criterion from ``criterion_check`` instead.
+    run_evals: bool = True
+    # --- the paper's criterion during training ------------------------------------------
+    #: Check each checkpoint with the paper's protocol (25 random starts x 1000 steps, C
+    #: MuJoCo, the sweep's selection seed) in worker processes on the host's CPU cores while
+    #: training goes on (training/criterion.py); results in RUN_DIR/criterion/.
+    criterion_check: bool = False
+    #: End the run at the first checkpoint that meets the criterion (needs criterion_check);
+    #: that checkpoint becomes the run's policy.npz.
+    stop_at_criterion: bool = False
+    #: Worker processes of the criterion check (None = half the usable cores, at most 8).
+    criterion_workers: int | None = None
+    #: JAX persistent compilation cache: "auto" (``~/.cache/scorpion_mjx/jax``, see
+    #: training/compile_cache.py), "off", or a directory.
+    compile_cache: str = "auto"
     # --- networks -------------------------------------------------------------------------
     policy_hidden_sizes: tuple[int, ...] = (128, 64)
     value_hidden_sizes: tuple[int, ...] = (128, 64)
@@ -210,6 +230,14 @@ class TrainConfig:
             errs.append(f"max_wall_s={self.max_wall_s} must be positive (or None)")
         if self.max_devices is not None and self.max_devices <= 0:
             errs.append("max_devices must be positive")
+        if self.stop_at_criterion and not self.criterion_check:
+            errs.append("stop_at_criterion needs criterion_check (--criterion-check)")
+        if self.criterion_check and self.env != "scorpion":
+            errs.append(
+                f"criterion_check needs env=scorpion (the paper's protocol), got {self.env}"
+            )
+        if self.criterion_workers is not None and self.criterion_workers <= 0:
+            errs.append("criterion_workers must be positive (or None)")
         if errs:
             raise ValueError("invalid training config:\n  " + "\n  ".join(errs))
 
@@ -225,9 +253,15 @@ PRESETS: dict[str, TrainConfig] = {
         task={"observation": "heading_frame"},
         batch_size=256,
         num_minibatches=32,
-        # 78 updates in 6 eval intervals of 2.13M env steps, as measured (module docstring).
-        num_timesteps=12_779_520,
-        num_evals=7,
+        # Checkpoints every 4 updates (655,360 env steps, ~3 s on one H100 with MuJoCo Warp),
+        # each checked against the paper's criterion in C MuJoCo on the host's CPU cores while
+        # training goes on; the run stops at the first that meets it. Brax's own MJX evals
+        # (a fifth of a run's wall before) are off. Budget: 31 intervals, 20.3M env steps.
+        num_timesteps=20_316_160,
+        num_evals=32,
+        run_evals=False,
+        criterion_check=True,
+        stop_at_criterion=True,
     ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(
