@@ -30,6 +30,12 @@ from scorpion_mjx import scenarios, task
 from scorpion_mjx.paths import scene_path
 
 HOME_KEYFRAME = "home"
+#: MuJoCo's warnings that the simulation diverged (checked after every physics step).
+DIVERGENCE_WARNINGS: tuple[Any, ...] = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
 BASE_BODY = "base"
 
 
@@ -246,13 +252,19 @@ class ReplayEnv:
 
     def _advance(self) -> bool:
         """Step the physics through one control step with ``data.ctrl`` as set; True if it
-        diverged (MuJoCo's bad-QACC warning). The one place the physics is stepped, so that
-        another engine can stand in for C MuJoCo behind the same task and scenario code
-        (``scorpion_mjx.evaluation.bullet_replay``)."""
-        warn = self.data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
-        bad_qacc_before = int(warn.number)
-        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
-        return int(warn.number) > bad_qacc_before
+        diverged (MuJoCo's bad-QACC, -QVEL or -QPOS warning). The one place the physics is
+        stepped, so that another engine can stand in for C MuJoCo behind the same task and
+        scenario code (``scorpion_mjx.evaluation.bullet_replay``)."""
+        # One substep at a time, stopping at the first sign of divergence: stepped on, a
+        # NaN pose reaches the collision code, and MuJoCo 4.1's heightfield collider
+        # segfaults on it (rough terrain, 2026-12-17: a whole evaluation process died).
+        warnings = [self.data.warning[int(w)] for w in DIVERGENCE_WARNINGS]
+        before = [int(w.number) for w in warnings]
+        for _ in range(self.substeps):
+            mujoco.mj_step(self.model, self.data)
+            if any(int(w.number) > b for w, b in zip(warnings, before, strict=True)):
+                return True
+        return False
 
     def step(self, action: Sequence[float]) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
         """One control step (``substeps`` physics steps with the action held)."""
