@@ -42,6 +42,7 @@ def usage_error(capsys, *argv: str) -> str:
         (["--scenario", "nominal", "--no-heading", "--controller", "heading"], "no column"),
         (["--policy", "a.npz", "--policy", "b.npz"], "need --scenario"),
         (["--engines", "mujoco"], "--engines needs --scenario"),
+        (["--resume"], "--resume needs --scenario"),
         (["--engine", "pybullet", "--gait-check-s", "0"], "--gait-check-s must be > 0"),
     ],
 )
@@ -157,3 +158,27 @@ def test_unknown_policy_column_is_a_clear_error(tmp_path, capsys):
                    "--runs", "1", "--steps", "1", "--out", str(tmp_path), "--quiet"])  # fmt: skip
     assert rc == 1
     assert "nope.npz" in capsys.readouterr().err
+
+
+def test_an_interrupted_table_resumes_from_its_partial_file(tmp_path, monkeypatch):
+    from scorpion_mjx import scenarios
+
+    items = [("nominal", scenarios.Scenario()), ("latency", scenarios.ActionLatency(steps=1))]
+    cols = st.make_columns(heading=True, policies=None)
+    partial = tmp_path / st.PARTIAL_NAME
+    kw = dict(engines=["mujoco"], runs=1, steps=5, progress=False, partial_path=partial)
+    first = st.run_table(items[:1], cols, **kw)
+    assert json.loads(partial.read_text())["cells"]  # written after the cell
+
+    calls = []
+    real = st.protocols.random_starts
+    monkeypatch.setattr(
+        st.protocols, "random_starts", lambda *a, **k: calls.append(k["scenario"]) or real(*a, **k)
+    )
+    again = st.run_table(items, cols, resume=True, **kw)
+    assert calls == [items[1][1]]  # only the new row ran
+    assert again["rows"][0]["cells"] == first["rows"][0]["cells"]
+    st.run_table(items[:1], cols, resume=True, **{**kw, "steps": 6})  # other settings: rerun
+    assert len(calls) == 2
+    st.write_table(again, tmp_path, plot=False)
+    assert not partial.exists()

@@ -122,6 +122,12 @@ def build_parser() -> argparse.ArgumentParser:
         "mujoco,pybullet; the table then gives the difference between them",
     )
     p.add_argument(
+        "--resume",
+        action="store_true",
+        help="scenario table: reuse the cells an interrupted run with the same settings left "
+        "in --out (scenario_table.partial.json)",
+    )
+    p.add_argument(
         "--no-heading",
         action="store_true",
         help="scenario table: leave out the heading-controller column",
@@ -169,7 +175,11 @@ def _check_args(p: argparse.ArgumentParser, a: argparse.Namespace) -> None:
     if a.scenario is None:
         if a.policy is not None and len(a.policy) > 1:
             p.error("several --policy files need --scenario (one table column each)")
-        for opt, val in (("--engines", a.engines), ("--no-heading", a.no_heading or None)):
+        for opt, val in (
+            ("--engines", a.engines),
+            ("--no-heading", a.no_heading or None),
+            ("--resume", a.resume or None),
+        ):
             if val is not None:
                 p.error(f"{opt} needs --scenario")
         return
@@ -312,6 +322,8 @@ def _scenario_main(args: argparse.Namespace, fail) -> int:
             workers=args.workers,
             bullet_settings=_bullet_settings(args),
             progress=not args.quiet,
+            partial_path=out / st.PARTIAL_NAME,
+            resume=args.resume,
         )
         files = st.write_table(table, out, plot=not args.no_plots)
         if args.video:

@@ -30,6 +30,8 @@ from typing import Any
 from scorpion_mjx.evaluation import protocols
 
 TABLE_NAME = "scenario_table"
+#: The cells of a table being made (``run_table(partial_path=...)``, ``evaluate.py --resume``).
+PARTIAL_NAME = "scenario_table.partial.json"
 ENGINE_TITLES: dict[str, str] = {"mujoco": "C MuJoCo", "mjx": "MJX", "pybullet": "PyBullet"}
 #: What a cell keeps of a protocol result.
 CELL_KEYS: tuple[str, ...] = (
@@ -105,12 +107,18 @@ def run_table(
     workers: int | None = None,
     bullet_settings: Any = None,
     progress: bool = True,
+    partial_path: str | os.PathLike | None = None,
+    resume: bool = False,
 ) -> dict[str, Any]:
     """Run the random-starts protocol for every (scenario, engine, column); return the table.
 
     ``items``: (row name, scenario) pairs (``cli.scenario_items`` makes them from text).
     A scenario an engine cannot run (PyBullet cannot mirror every model field) gets a cell
     with ``status`` "unsupported" and the reason, instead of failing the table.
+
+    ``partial_path``: after every cell the cells so far are written there (a long table on a
+    busy machine should not be lost to one crash); with ``resume``, the cells a previous call
+    wrote there for the same protocol, model, engines and columns are reused.
     """
     from scorpion_mjx.evaluation import runner
     from scorpion_mjx.paths import scene_path
@@ -122,6 +130,27 @@ def run_table(
     loaded = [(col, *_controller(col)) for col in columns]
     for _, _, cfg, _ in loaded:
         runner.check_model(model_path, cfg)
+    protocol = {
+        "name": "random-starts",
+        "runs": runs,
+        "steps": steps,
+        "seed": seed,
+        "margin_cm": margin_cm,
+        "window_s": window_s,
+    }
+    settings = None
+    if "pybullet" in engines:
+        from scorpion_mjx.evaluation.bullet_replay import BulletSettings
+
+        settings = dataclasses.asdict(bullet_settings or BulletSettings())
+    # What a cell's result depends on besides its scenario, engine and column.
+    context = {
+        "protocol": protocol,
+        "model_path": str(model_path.resolve()),
+        "columns": [dataclasses.asdict(c) for c in columns],
+        "bullet_settings": settings,
+    }
+    done = _load_partial(partial_path, context) if resume else {}
     t_start = time.perf_counter()
     rows = []
     for name, scenario in items:
@@ -137,6 +166,10 @@ def run_table(
             for col, ctl, cfg, _ in loaded:
                 if reason:
                     cells[col.label] = {"status": "unsupported", "reason": reason}
+                    continue
+                key = f"{name} | {scenario.label()} | {engine} | {col.label}"
+                if key in done:
+                    cells[col.label] = done[key]
                     continue
                 t0 = time.perf_counter()
                 res, _ = protocols.random_starts(
@@ -155,7 +188,11 @@ def run_table(
                     bullet_settings=bullet_settings,
                 )
                 res["wall_time_s"] = time.perf_counter() - t0
-                cells[col.label] = cell_of(res)
+                cells[col.label] = done[key] = cell_of(res)
+                if partial_path is not None:
+                    from scorpion_mjx.evaluation.runner import write_json_atomic
+
+                    write_json_atomic({**context, "cells": done}, partial_path)
                 if progress:
                     print(
                         f"  {name:>20} | {engine:>8} | {col.label}: {_cell_text(cells[col.label])}"
@@ -163,14 +200,7 @@ def run_table(
             row["cells"][engine] = cells
         rows.append(row)
     table = {
-        "protocol": {
-            "name": "random-starts",
-            "runs": runs,
-            "steps": steps,
-            "seed": seed,
-            "margin_cm": margin_cm,
-            "window_s": window_s,
-        },
+        "protocol": protocol,
         "engines": list(engines),
         "columns": [dataclasses.asdict(c) | {"metadata": d} for c, _, _, d in loaded],
         "model_path": str(model_path.resolve()),
@@ -180,11 +210,24 @@ def run_table(
         "machine": {"platform": platform.platform(), "cpu_count": os.cpu_count()},
         "created": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }
-    if "pybullet" in engines:
-        from scorpion_mjx.evaluation.bullet_replay import BulletSettings
-
-        table["bullet_settings"] = dataclasses.asdict(bullet_settings or BulletSettings())
+    if settings is not None:
+        table["bullet_settings"] = settings
     return table
+
+
+def _load_partial(path: str | os.PathLike | None, context: dict[str, Any]) -> dict[str, Any]:
+    """The cells of a partial table at ``path`` made in the same ``context``, else none."""
+    import json
+
+    if path is None or not Path(path).exists():
+        return {}
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return {}
+    if any(data.get(k) != v for k, v in context.items()):
+        return {}
+    return dict(data.get("cells", {}))
 
 
 def _unsupported(engine: str, model_path: Path, scenario: Any) -> str | None:
@@ -326,7 +369,8 @@ def plot_table(table: dict[str, Any], path: str | os.PathLike) -> Path:
 
 
 def write_table(table: dict[str, Any], out_dir: str | os.PathLike, plot: bool = True) -> list[Path]:
-    """``scenario_table.json`` (written last, atomically), ``.md`` and (``plot``) ``.png``."""
+    """``scenario_table.json`` (written last, atomically), ``.md`` and (``plot``) ``.png``;
+    the partial file of :func:`run_table` (``PARTIAL_NAME``) is removed."""
     from scorpion_mjx.evaluation.runner import check_writable, write_json_atomic
 
     out = check_writable(out_dir)
@@ -339,6 +383,7 @@ def write_table(table: dict[str, Any], out_dir: str | os.PathLike, plot: bool = 
     path = out / f"{TABLE_NAME}.json"
     write_json_atomic(table, path)
     files.append(path)
+    (out / PARTIAL_NAME).unlink(missing_ok=True)
     return files
 
 
