@@ -361,7 +361,13 @@ def plot_table(table: dict[str, Any], path: str | os.PathLike) -> Path:
         ax.set_xticks(range(len(cols)), cols, rotation=15, fontsize=8)
         ax.set_yticks(range(len(rows)), rows, fontsize=8)
         ax.set_title(f"{ENGINE_TITLES.get(engine, engine)}: converged of {runs}", fontsize=9)
-    fig.tight_layout()
+    fig.text(
+        0.01,
+        0.005,
+        "cell: converged runs (mean final error); !k: k runs ended on invalid physics",
+        fontsize=7,
+    )
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
     path = Path(path)
     fig.savefig(path, dpi=110)
     plt.close(fig)
