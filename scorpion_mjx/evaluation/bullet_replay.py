@@ -31,7 +31,8 @@ actuator gain/force    the servo's set point (gain / kv) and force limit
 terrain heightfield    a ``GEOM_HEIGHTFIELD`` of the same heights, spacing and placement
 =====================  ====================================================================
 
-A scenario that changes any other field raises :class:`BulletScenarioError` naming it.
+A scenario that changes any other field raises :class:`BulletScenarioError` naming it
+(MuJoCo's own solver settings, :data:`SOLVER_FIELDS`, excepted: PyBullet has its solver).
 
 Not mirrored (PyBullet has no counterpart, or the paper's setup had none): MuJoCo's joint
 armature and crank friction loss, soft contacts (``solref``/``solimp``); PyBullet's velocity
@@ -132,6 +133,10 @@ MIRRORED_FIELDS: frozenset[str] = frozenset(
         "geom_pos",
     }
 )
+#: MuJoCo solver settings a scenario may tune alongside its physics (a friction scenario
+#: raising ``impratio`` so MuJoCo's friction cones hold): PyBullet has its own solver, so
+#: they are not mirrored and do not stop a scenario from running.
+SOLVER_FIELDS: frozenset[str] = frozenset({"opt.impratio", "opt._impl.impratio_invsqrt"})
 #: Robot collision geoms are named after the URDF link that holds them: "<link>_collision".
 COLLISION_SUFFIX = "_collision"
 
@@ -157,7 +162,7 @@ def changed_fields(model_path: str | os.PathLike, scenario: scenarios.Scenario) 
 
 def check_supported(model_path: str | os.PathLike, scenario: scenarios.Scenario) -> None:
     """Raise :class:`BulletScenarioError` if PyBullet cannot mirror what ``scenario`` does."""
-    extra = sorted(changed_fields(model_path, scenario) - MIRRORED_FIELDS)
+    extra = sorted(changed_fields(model_path, scenario) - MIRRORED_FIELDS - SOLVER_FIELDS)
     if extra:
         raise BulletScenarioError(
             f"PyBullet cannot run scenario {scenario.label()}: it changes model field(s) "
