@@ -182,3 +182,13 @@ def test_an_interrupted_table_resumes_from_its_partial_file(tmp_path, monkeypatc
     assert len(calls) == 2
     st.write_table(again, tmp_path, plot=False)
     assert not partial.exists()
+
+
+def test_scenario_file_names_keep_every_part_of_the_spelling():
+    from pathlib import Path
+
+    names = ["friction_0.5", "friction:mu=0.5", "slope:degrees=10:direction=down+noise"]
+    stems = [st._slug(n) for n in names]
+    assert len(set(stems)) == 3
+    for stem in stems:
+        assert Path(stem).with_suffix(".png").name == stem + ".png"

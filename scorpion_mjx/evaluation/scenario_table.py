@@ -426,4 +426,6 @@ def scenario_videos(
 
 
 def _slug(name: str) -> str:
-    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in name)
+    """A file name stem for a scenario spelling ('.' too is replaced: "friction_0.5" must not
+    lose ".5" as a suffix)."""
+    return "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in name)
