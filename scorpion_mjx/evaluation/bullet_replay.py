@@ -42,9 +42,10 @@ servos. These are the engine differences the referee measures.
 How the loops are kept closed (:class:`BulletSettings`): the constraints' force is not the
 limit (1 kN and 100 kN give the same gaps); Bullet's sequential-impulse solver runs out of
 iterations when the feet scrub sideways (turning in place). ``BulletSettings()`` is the
-paper's setup; ``SETTINGS["tight"]`` adds three inner iterations for the non-contact
-(loop) constraints and a global ERP of 0.8, which closes the loops about 5-15x better at
-about 3.5x the cost (numbers: ``docs/evaluation_scenarios.md``).
+paper's setup (1/150 s, 100 iterations: loops open ~2 mm walking, ~10 mm turning);
+``SETTINGS["tight"]`` steps PyBullet 4 times per 1/150 s step, which keeps them under 1 mm
+in both at ~4x the CPU time; more iterations or inner loop-constraint iterations close them
+less per CPU second and slow the turn (numbers: ``docs/evaluation_scenarios.md``).
 """
 
 from __future__ import annotations
@@ -113,7 +114,9 @@ class BulletSettings:
 #: Named settings (``evaluate.py --bullet-settings``).
 SETTINGS: dict[str, BulletSettings] = {
     "paper": BulletSettings(),
-    "tight": BulletSettings(non_contact_inner_iterations=3, erp=0.8),
+    # 4 internal steps of 1/600 s per 1/150 s step: the loops < 1 mm walking and turning
+    # (measured: docs/evaluation_scenarios.md) at ~4x the CPU time.
+    "tight": BulletSettings(sub_steps=4),
 }
 
 #: The model fields a scenario may change for PyBullet to run it (see the module docstring).
@@ -481,9 +484,9 @@ SWEEP: dict[str, BulletSettings] = {
     "erp 0.8": BulletSettings(erp=0.8),
     "300 iterations": BulletSettings(solver_iterations=300),
     "2 sub-steps": BulletSettings(sub_steps=2),
-    "4 sub-steps": BulletSettings(sub_steps=4),
+    "4 sub-steps (tight)": SETTINGS["tight"],
     "inner 3": BulletSettings(non_contact_inner_iterations=3),
-    "tight (inner 3, erp 0.8)": SETTINGS["tight"],
+    "inner 3, erp 0.8": BulletSettings(non_contact_inner_iterations=3, erp=0.8),
     "inner 10": BulletSettings(non_contact_inner_iterations=10),
 }
 

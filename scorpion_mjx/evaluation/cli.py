@@ -89,8 +89,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--bullet-settings",
         choices=("paper", "tight"),
         default="paper",
-        help="PyBullet solver: paper = 1/150 s, 100 iterations (default); tight = also 3 "
-        "inner loop-constraint iterations and ERP 0.8 (loops closed better, ~3.5x the time)",
+        help="PyBullet solver: paper = 1/150 s, 100 iterations (default); tight = 4 sub-steps "
+        "per 1/150 s step (loops < 1 mm walking and turning, ~4x the time)",
     )
     p.add_argument(
         "--gait-check-s",
