@@ -330,6 +330,8 @@ def test_domain_randomization_matches_c_models_field_by_field(nominal, robot):
         "actuator_gainprm",
         "actuator_forcerange",
         "geom_margin",
+        "opt.impratio",
+        "body_subtreemass",
     ]
     for name in fields:
         axis = in_axes

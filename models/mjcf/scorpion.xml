@@ -6,7 +6,7 @@
   <option timestep="0.00666666666667" integrator="implicitfast" solver="Newton" iterations="4" ls_iterations="4" cone="pyramidal" jacobian="auto" gravity="0 0 -9.81"/>
   <default>
     <default class="scorpion">
-      <joint armature="0.0001" damping="0" frictionloss="0"/>
+      <joint armature="0.001" damping="0" frictionloss="0"/>
       <geom friction="1 0.005 0.0001" condim="3" solref="0.02 1" solimp="0.9 0.95 0.001 0.5 2"/>
       <default class="scorpion_visual">
         <geom group="2" contype="0" conaffinity="0" density="0"/>
@@ -17,7 +17,7 @@
       <default class="scorpion_loop">
         <site size="0.004" group="4" rgba="1 0.2 0.2 1"/>
       </default>
-      <equality solref="0.0134 1" solimp="0.9 0.95 0.001 0.5 2"/>
+      <equality solref="0.0134 1" solimp="0.95 0.99 0.001 0.5 2"/>
     </default>
   </default>
   <asset>

@@ -78,7 +78,7 @@ def base_model(model_path: str | Path, terrain: str) -> mujoco.MjModel:
     return m
 
 
-class _Layout:
+class Layout:
     """What both engines need from the model: home pose, free joint, actuators, loops."""
 
     def __init__(self, m: mujoco.MjModel, cfg: task.TaskConfig) -> None:
@@ -134,6 +134,37 @@ class _Layout:
         return ctrl
 
 
+def run_condition(
+    m: mujoco.MjModel,
+    controls: Any,
+    seconds: float,
+    start_xy_yaw: tuple[float, float, float] = (0.5, 0.5, 0.5),
+    cfg: task.TaskConfig | None = None,
+) -> dict[str, Any]:
+    """One C MuJoCo run of ``m`` (a scenario already applied) from the home pose placed by
+    ``start_xy_yaw`` (uniforms of ``task.start_pose``). ``controls(k)`` gives the (nu,) controls
+    of control step k. Returns the bad-QACC warning count, whether the state stayed finite,
+    and the largest loop gap (mm) over every substep."""
+    cfg = cfg or task.TaskConfig()
+    lay = Layout(m, cfg)
+    m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
+    d = mujoco.MjData(m)
+    d.qpos[:] = lay.start_qpos(np.array([start_xy_yaw]))[0]
+    mujoco.mj_forward(m, d)
+    gap = 0.0
+    warn = d.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
+    for k in range(int(round(seconds / cfg.control_dt))):
+        d.ctrl[:] = controls(k)
+        for _ in range(lay.substeps):
+            mujoco.mj_step(m, d)
+            g = d.site_xpos[lay.site_a] - d.site_xpos[lay.site_b]
+            gap = max(gap, float(np.sqrt((g * g).sum(axis=1)).max()))
+        if warn.number or not np.isfinite(d.qpos).all():
+            break
+    finite = bool(np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all())
+    return {"warnings": int(warn.number), "finite": finite, "max_loop_gap_mm": gap * 1e3}
+
+
 def _summary(rec: dict[str, Any], counts: dict[str, Any], env_steps: int, wall: float) -> None:
     rec.update(counts)
     rec["env_steps"] = int(env_steps)
@@ -161,7 +192,7 @@ def run_mujoco(
     """C MuJoCo: one MjModel per env (``scenarios.sample``), ``mj_step`` per substep."""
     cfg = task.TaskConfig()
     base = base_model(model_path, terrain)
-    lay = _Layout(base, cfg)
+    lay = Layout(base, cfg)
     spec = randomization(terrain)
     rng = np.random.default_rng(seed)
     rec = base_record("validity-mujoco", "physics validity, C MuJoCo", num_envs)
@@ -236,7 +267,7 @@ def run_mjx(
 
     cfg = task.TaskConfig()
     base = base_model(model_path, terrain)
-    lay = _Layout(base, cfg)
+    lay = Layout(base, cfg)
     spec = randomization(terrain)
     robot = sc.RobotIndex.of(base)
     engine = "validity-warp" if impl == "warp" else "validity-mjx"

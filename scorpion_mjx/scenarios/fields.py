@@ -66,7 +66,17 @@ class Fields:
         self.set(name, _update(self.get(name), index, delta, "add", self.xp))
 
 
+def _index(index: Any) -> Any:
+    """Lists in an index as integer arrays (JAX refuses list indices)."""
+    if isinstance(index, list):
+        return np.asarray(index, dtype=np.int64)
+    if isinstance(index, tuple):
+        return tuple(_index(i) for i in index)
+    return index
+
+
 def _update(array: Any, index: Any, value: Any, op: str, xp: Any) -> Any:
+    index = _index(index)
     if xp is np:
         out = np.array(array, dtype=np.float64, copy=True)
         if op == "set":
@@ -95,6 +105,13 @@ class NumpyFields(Fields):
     def set(self, name: str, value: Any) -> None:
         target = _get_path(self.model, name)
         value = np.asarray(value)
+        if not isinstance(target, np.ndarray):  # a scalar option such as opt.impratio
+            if value.shape != ():
+                raise ScenarioError(f"model field {name} is a scalar, got shape {value.shape}")
+            parent, _, attr = name.rpartition(".")
+            setattr(_get_path(self.model, parent) if parent else self.model, attr, float(value))
+            self.changed.add(name)
+            return
         if value.shape != np.shape(target):
             raise ScenarioError(
                 f"model field {name}: new value has shape {value.shape}, expected "
@@ -167,6 +184,8 @@ class RobotIndex:
     tail_actuator: int
     loop_sites: tuple[int, ...]
     terrain_geom: int | None
+    #: The model's friction cone is pyramidal (``Friction`` then rescales ``opt.impratio``).
+    pyramidal: bool
     nbody: int
     ngeom: int
 
@@ -213,6 +232,7 @@ class RobotIndex:
             tail_actuator=need(mujoco.mjtObj.mjOBJ_ACTUATOR, TAIL_ACTUATOR, "actuator"),
             loop_sites=tuple(sites),
             terrain_geom=_optional_id(m, mujoco.mjtObj.mjOBJ_GEOM, TERRAIN_GEOM),
+            pyramidal=int(m.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL),
             nbody=int(m.nbody),
             ngeom=int(m.ngeom),
         )

@@ -37,14 +37,19 @@ class TerrainSpec:
     """A heightfield: ``kind`` "rough" (smooth random bumps of about ``feature_m`` across) or
     "steps" (square tiles ``feature_m`` wide, each at a random depth); depths down to
     ``height_m`` below z = 0; ``half_size_m`` half the side of the square it covers (the
-    arena is +-1 m); ``cell_m`` its grid spacing; ``seed`` the random layout."""
+    arena is +-1 m); ``cell_m`` its grid spacing; ``seed`` the random layout.
+
+    2 cm cells: MJX collides a foot sphere (7 mm radius) with a 2 x 2 grid of cells (3 x 3
+    with 1 cm cells: 2.25x the prism collisions), and C MuJoCo makes fewer contacts per foot
+    (up to 7-11 per geom with 1 cm cells). The loop-gap events under random actions were about
+    as rare either way (docs/physics_validity.md)."""
 
     kind: str
     height_m: float
     feature_m: float
     seed: int = 0
     half_size_m: float = 1.5
-    cell_m: float = 0.01
+    cell_m: float = 0.02
     base_m: float = 0.05
 
     def __post_init__(self) -> None:
@@ -124,7 +129,7 @@ class _TerrainScenario(Scenario):
 
     def _check(self, low_cm: float, high_cm: float) -> None:
         check_range(self.name, "height_cm", self.height_cm, low_cm, high_cm, "cm")
-        check_range(self.name, "feature_cm", self.feature_cm, 2.0, 200.0, "cm")
+        check_range(self.name, "feature_cm", self.feature_cm, 4.0, 200.0, "cm")
         if self.build_height_cm is not None:
             check_range(self.name, "build_height_cm", self.build_height_cm, 0.01, high_cm, "cm")
 
@@ -151,7 +156,7 @@ class _TerrainScenario(Scenario):
 @dataclasses.dataclass(frozen=True)
 class Rough(_TerrainScenario):
     """Rough ground: smooth random bumps and hollows ``height_cm`` deep (cm, top to bottom)
-    about ``feature_cm`` across, from seed ``seed``; a heightfield of 1 cm cells over +-1.5 m.
+    about ``feature_cm`` across, from seed ``seed``; a heightfield of 2 cm cells over +-1.5 m.
     Range 0.01-10 cm.
     """
 
@@ -171,8 +176,8 @@ class Rough(_TerrainScenario):
 @dataclasses.dataclass(frozen=True)
 class StepField(_TerrainScenario):
     """A field of square tiles ``feature_cm`` wide, each at a random depth of up to
-    ``height_cm`` (cm): steps up and down between neighbouring tiles (the heightfield's 1 cm
-    cells make each step edge a 1 cm wide ramp). Range 0.01-10 cm.
+    ``height_cm`` (cm): steps up and down between neighbouring tiles (the heightfield's 2 cm
+    cells make each step edge a 2 cm wide ramp). Range 0.01-10 cm.
     """
 
     name: ClassVar[str] = "steps"

@@ -27,6 +27,15 @@ class Friction(Scenario):
     coefficient of the floor and of every robot collision geom is set to ``mu``. Torsional and
     rolling friction keep their values. Real floors: tile, polished wood, dust 0.3-0.6; rubber
     on concrete ~1. Range 0.05-3.
+
+    With a pyramidal friction cone, MuJoCo regularizes each pyramid edge with
+    R = 2 mu^2 (1 + mu^2) R0 / impratio, so below mu = 1 the contacts get stiffer as mu falls
+    (20x at mu = 0.3, 48x at 0.2) and the solver's few iterations no longer converge (the
+    cause of the bad-QACC blow-ups at low friction, ``docs/physics_validity.md``). For
+    ``mu < 1`` this scenario therefore also scales ``opt.impratio`` by
+    ``impratio_factor(mu) = mu^2 (1 + mu^2) / 2``, which keeps R at its mu = 1 value: the
+    friction limit is mu, the contact as soft and well conditioned as at mu = 1. (An elliptic
+    cone has no such factor and is left alone.)
     """
 
     name: ClassVar[str] = "friction"
@@ -39,6 +48,16 @@ class Friction(Scenario):
 
     def edit_model(self, fields: Fields, robot: RobotIndex) -> None:
         fields.at_set("geom_friction", (list(robot.contact_geoms), 0), self.mu)
+        if robot.pyramidal:
+            xp = fields.xp
+            factor = impratio_factor(xp.asarray(self.mu, dtype=float), xp)
+            fields.set("opt.impratio", fields.get("opt.impratio") * factor)
+
+
+def impratio_factor(mu: Any, xp: Any) -> Any:
+    """min(1, mu^2 (1 + mu^2) / 2): the impratio scale that keeps a pyramidal contact's edge
+    regularization (R = 2 mu^2 (1 + mu^2) R0 / impratio) at its mu = 1 value for mu < 1."""
+    return xp.minimum(1.0, 0.5 * mu * mu * (1.0 + mu * mu))
 
 
 SLOPE_DIRECTIONS: tuple[str, ...] = ("up", "down", "across")
