@@ -13,6 +13,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx import scenarios as sc
 from scorpion_mjx import task
@@ -386,3 +387,22 @@ def test_label_names_every_parameter():
     s = sc.compose(sc.ActionLatency(), sc.Friction())
     assert s.label() == "latency(steps=1) + friction(mu=0.3)"
     assert dataclasses.replace(sc.Slope(), degrees=7.0).degrees == 7.0
+
+
+@needs_warp
+def test_friction_reaches_mujoco_warp_impratio(nominal, robot):
+    """MuJoCo Warp reads 1/sqrt(impratio) from a copy made by mjx.put_model: the friction
+    scenario must update that copy too, per env, or the compensation silently does nothing."""
+    jax = pytest.importorskip("jax")
+    from mujoco import mjx
+
+    from scorpion_mjx.envs.physics_mjx import warp_ready_model
+
+    model = mjx.put_model(warp_ready_model(nominal), impl="warp")
+    spec = (sc.Uniform(sc.Friction(), {"mu": (0.2, 1.5)}),)
+    keys = jax.random.split(jax.random.PRNGKey(1), 4)
+    batched, axes = sc.domain_randomize(model, keys, spec, robot)
+    mu = np.asarray(batched.geom_friction[:, robot.floor_geoms[0], 0])
+    expect = 1.0 / np.sqrt(np.minimum(1.0, 0.5 * mu**2 * (1 + mu**2)))
+    np.testing.assert_allclose(np.asarray(batched.opt._impl.impratio_invsqrt), expect, rtol=1e-5)
+    assert axes.opt._impl.impratio_invsqrt == 0

@@ -52,6 +52,10 @@ class Fields:
     def get(self, name: str) -> Any:
         raise NotImplementedError
 
+    def has(self, name: str) -> bool:
+        """Whether the model has the field (some exist in one engine only)."""
+        raise NotImplementedError
+
     def set(self, name: str, value: Any) -> None:
         raise NotImplementedError
 
@@ -102,6 +106,13 @@ class NumpyFields(Fields):
     def get(self, name: str) -> Any:
         return np.array(_get_path(self.model, name), copy=True)
 
+    def has(self, name: str) -> bool:
+        try:
+            _get_path(self.model, name)
+        except AttributeError:
+            return False
+        return True
+
     def set(self, name: str, value: Any) -> None:
         target = _get_path(self.model, name)
         value = np.asarray(value)
@@ -142,6 +153,13 @@ class JaxFields(Fields):
                 "model before mjx.put_model instead (scenarios.apply_to_mj_model)"
             )
         return value
+
+    def has(self, name: str) -> bool:
+        try:
+            _get_path(self._model, name)
+        except AttributeError:
+            return False
+        return True
 
     def set(self, name: str, value: Any) -> None:
         old = self.get(name)

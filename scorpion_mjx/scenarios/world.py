@@ -16,6 +16,8 @@ from scorpion_mjx.scenarios.fields import Fields, RobotIndex
 
 #: Standard gravity (m/s^2), the model's |opt.gravity|.
 GRAVITY = 9.81
+#: MuJoCo Warp's copy of the impratio option in an ``mjx.Model`` (impl="warp"): 1/sqrt(impratio).
+WARP_IMPRATIO = "opt._impl.impratio_invsqrt"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,7 +53,11 @@ class Friction(Scenario):
         if robot.pyramidal:
             xp = fields.xp
             factor = impratio_factor(xp.asarray(self.mu, dtype=float), xp)
-            fields.set("opt.impratio", fields.get("opt.impratio") * factor)
+            impratio = fields.get("opt.impratio") * factor
+            fields.set("opt.impratio", impratio)
+            # MuJoCo Warp reads 1/sqrt(impratio), computed once by mjx.put_model.
+            if fields.has(WARP_IMPRATIO):
+                fields.set(WARP_IMPRATIO, 1.0 / xp.sqrt(impratio))
 
 
 def impratio_factor(mu: Any, xp: Any) -> Any:
