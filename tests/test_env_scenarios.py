@@ -107,3 +107,26 @@ def test_episode_fields_for_mjx_follow_the_start():
     np.testing.assert_allclose(np.asarray(upd["opt.gravity"]), rep.model.opt.gravity, rtol=1e-5)
     neutral = task.action_to_controls(np.zeros(3), task.TaskConfig(), np)
     assert neutral.shape == (3,)
+
+
+@pytest.mark.slow
+def test_brax_domain_randomization_wrapper_steps_one_model_per_env():
+    """Brax's DomainRandomizationVmapWrapper (what ppo.train(randomization_fn=...) builds) sets
+    the env's sys per env: two envs with friction 0.2 and 1.5 step different physics."""
+    import jax
+    import jax.numpy as jnp
+    from brax.envs.wrappers import training as brax_training
+
+    env = envs.make_env(backend="mjx")
+    robot = sc.RobotIndex.of(env.mj_model)
+    spec = (sc.Uniform(sc.Friction(), {"mu": (0.2, 1.5)}),)
+    fn = sc.randomization_fn(spec, robot)
+    keys = jax.random.split(jax.random.PRNGKey(0), 2)
+    wrapped = brax_training.DomainRandomizationVmapWrapper(env, lambda sys: fn(sys, rng=keys))
+    state = jax.jit(wrapped.reset)(jax.random.split(jax.random.PRNGKey(1), 2))
+    step = jax.jit(wrapped.step)
+    for _ in range(3):
+        state = step(state, jnp.tile(jnp.array([1.0, -1.0, 0.0]), (2, 1)))
+    mu = np.asarray(wrapped._sys_v.geom_friction[:, robot.floor_geoms[0], 0])
+    assert mu[0] != mu[1]
+    assert np.all(np.isfinite(np.asarray(state.pipeline_state.qpos)))

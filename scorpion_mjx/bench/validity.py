@@ -19,8 +19,9 @@ Counted, per physics substep: non-finite state (``nan``), a "bad acceleration" (
 warning ``mjWARN_BADQACC`` in C; in MJX, which has no warnings, the same test MuJoCo makes: a
 non-finite or > 1e10 entry of ``qacc``), and the largest loop-closure gap (distance between
 the two sites of every ``connect``). The JSON record has the fields of ``docs/benchmarks``
-records (``scorpion_mjx.bench.report``) plus these counts. An env whose state went bad is
-counted once per episode and restarted at the next episode.
+records (``scorpion_mjx.bench.report``) plus these counts; the committed ones are in
+``docs/benchmarks/validity/`` (not the throughput tables of ``docs/benchmarks.md``). An env
+whose state went bad is counted once per episode and restarted at the next episode.
 """
 
 from __future__ import annotations
