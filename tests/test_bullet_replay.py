@@ -167,7 +167,7 @@ def test_terrain_has_the_same_heights(kind):
             dist = mujoco.mj_ray(m, d, top, np.array([0, 0, -1.0]), geomgroup, 1, -1, gid)
             hit = p.rayTest([x, y, 0.5], [x, y, -0.5], physicsClientId=cid)[0]
             assert hit[0] == env._floor_body
-            assert hit[3][2] == pytest.approx(0.5 - dist, abs=2e-4), (x, y)
+            assert hit[3][2] == pytest.approx(0.5 - dist, abs=1e-5), (x, y)
     finally:
         env.close()
 

@@ -345,21 +345,32 @@ class BulletReplayEnv(ReplayEnv):
         if not np.allclose(m.geom_quat[g], [1, 0, 0, 0]):
             raise BulletScenarioError("terrain: a rotated heightfield geom is not mirrored")
         # MuJoCo: row r is y, column c is x, over [-rx, rx] x [-ry, ry]; the height of a
-        # point is geom z + data * sz. Bullet: index x + y * rows, centred on its AABB, z on
-        # the middle of its height range.
+        # point is geom z + data * sz; each cell is split into two triangles along its
+        # (x, y) -> (x + 1, y + 1) diagonal. Bullet: index x + y * rows, centred on its AABB,
+        # z on the middle of its height range, cells split along the other diagonal. So
+        # Bullet's grid is laid out turned by 90 deg about z (its local x along world y, its
+        # local y along world -x), which puts its split on MuJoCo's diagonal: the same
+        # triangles, not only the same grid points.
+        grid = data.reshape(nrow, ncol)  # [y, x]
+        local = grid[:, ::-1].T  # [local y = reversed world x, local x = world y]
         shape = p.createCollisionShape(
             p.GEOM_HEIGHTFIELD,
-            meshScale=[2 * rx / (ncol - 1), 2 * ry / (nrow - 1), sz],
-            heightfieldData=data.tolist(),
-            numHeightfieldRows=ncol,
-            numHeightfieldColumns=nrow,
+            meshScale=[2 * ry / (nrow - 1), 2 * rx / (ncol - 1), sz],
+            heightfieldData=local.ravel().tolist(),
+            numHeightfieldRows=nrow,
+            numHeightfieldColumns=ncol,
             physicsClientId=cid,
         )
         gx, gy, gz = (float(v) for v in m.geom_pos[g])
         z = gz + sz * 0.5 * (data.min() + data.max())
+        quarter = math.sqrt(0.5)
         p.removeBody(self.sim.plane, physicsClientId=cid)
         self._floor_body = self.sim.plane = p.createMultiBody(
-            0, shape, basePosition=[gx, gy, z], physicsClientId=cid
+            0,
+            shape,
+            basePosition=[gx, gy, z],
+            baseOrientation=[0.0, 0.0, quarter, quarter],
+            physicsClientId=cid,
         )
 
     # --------------------------------------------------------------------- state
