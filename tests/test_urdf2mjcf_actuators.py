@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import mujoco
@@ -164,11 +165,34 @@ def test_interface_on_the_actuator_element_is_accepted(tmp_path):
             None,
             r"transmission 't' has no <hardwareInterface>",
         ),
+        (
+            '  <transmission name="t"><joint name="j_vel"><hardwareInterface>velocity'
+            '</hardwareInterface></joint><joint name="j_pos"/><actuator name="x"/></transmission>\n',
+            None,
+            r"transmission 't' has 2 <joint> elements; only single-joint",
+        ),
+        (
+            trans("t", "j_vel", "hardware_interface/JointStateInterface"),
+            None,
+            r"transmission 't' has unknown hardware interface .*JointStateInterface",
+        ),
+        (
+            trans("t", "j_vel", "velocity", reduction="${reduction}"),
+            None,
+            r"transmission 't' <mechanicalReduction> '\$\{reduction\}' is not a number",
+        ),
     ],
 )
-def test_transmission_errors(tmp_path, tx, extra, match):
+def test_unmappable_transmission_is_skipped_with_a_warning(tmp_path, tx, extra, match):
+    """MuJoCo's import ignores transmissions; the converter maps those it can and, by default,
+    skips each other one with a warning naming it. Strict mode refuses the file instead."""
+    res = convert_text(tmp_path, robot(tx, joint_extra=extra))
+    hits = [w for w in res.report["warnings"] if re.search(match, w)]
+    assert len(hits) == 1 and hits[0].endswith("skipped: no actuator for it"), res.report
+    assert len(res.report["actuators"]) == tx.count("<transmission") - 1
+    res.compile()
     with pytest.raises(URDFConversionError, match=match):
-        convert_text(tmp_path, robot(tx, joint_extra=extra))
+        convert_text(tmp_path, robot(tx, joint_extra=extra), strict=True)
 
 
 def test_mimic_becomes_joint_equality(tmp_path):

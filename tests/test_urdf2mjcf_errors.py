@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import re
+import struct
 from pathlib import Path
 
 import pytest
@@ -56,14 +58,6 @@ CASES = {
         robot(*VALID, LOOP.format(l2="ghost", x=0)),
         r"loop_joint 'lp' <link2> refers to unknown link 'ghost'",
     ),
-    "unknown_joint_in_transmission": (
-        robot(
-            *VALID,
-            '<transmission name="t"><joint name="zz"><hardwareInterface>velocity'
-            '</hardwareInterface></joint><actuator name="m"/></transmission>',
-        ),
-        r"transmission 't' refers to unknown joint 'zz'",
-    ),
     "two_parents": (
         robot(link("a"), link("b"), link("c"), joint("ab", "a", "b"), joint("cb", "c", "b")),
         r"link 'b' has two parents: joint 'ab' .* and joint 'cb'",
@@ -99,10 +93,6 @@ CASES = {
         robot(link("a"), link("b", mass=-1), joint("ab", "a", "b", "fixed")),
         r"link 'b' has negative mass",
     ),
-    "zero_mass_floating_root": (
-        robot(link("a", mass=0), link("b"), joint("ab", "a", "b")),
-        r"link 'a' moves \(the floating root\) but has mass 0",
-    ),
     "inertia_not_positive_definite": (
         robot(link("a"), link("b", inertia=-1e-3), joint("ab", "a", "b")),
         r"link 'b' <inertial><inertia> is not positive definite",
@@ -110,10 +100,6 @@ CASES = {
     "unknown_joint_type": (
         robot(link("a"), link("b"), joint("ab", "a", "b", "hinge")),
         r"joint 'ab' has unknown type 'hinge'",
-    ),
-    "planar_unsupported": (
-        robot(link("a"), link("b"), joint("ab", "a", "b", "planar")),
-        r"joint 'ab': joint type 'planar' is unsupported",
     ),
     "missing_mesh_file": (
         robot(link("a", body=MESH.format(f="meshes/none.stl")), link("b"), joint("ab", "a", "b")),
@@ -136,12 +122,6 @@ CASES = {
     "bad_number": (
         robot(link("a"), link("b"), joint("ab", "a", "b", extra='<origin xyz="0 zero 0"/>')),
         r"joint 'ab' <origin>: xyz='0 zero 0' is not a list of numbers",
-    ),
-    "limit_lower_above_upper": (
-        robot(
-            link("a"), link("b"), joint("ab", "a", "b", "revolute", '<limit lower="1" upper="-1"/>')
-        ),
-        r"joint 'ab' <limit>: lower 1.0 > upper -1.0",
     ),
     "unknown_loop_type": (
         robot(*VALID, LOOP.format(l2="b", x=0).replace("revolute", "prismatic")),
@@ -169,6 +149,53 @@ CASES = {
         robot(link("a"), link("b"), joint("ab", "a", "b", extra='<mimic joint="zz"/>')),
         r"joint 'ab' <mimic> refers to unknown joint 'zz'",
     ),
+    # -- what MuJoCo's import refuses, refused by the converter naming the element ----------
+    "two_inertials": (
+        robot(link("a"), f'  <link name="b">{INERTIAL.format(m=1, i=1e-3)}'
+              f'{INERTIAL.format(m=2, i=1e-3)}</link>\n', joint("ab", "a", "b")),
+        r"link 'b' has 2 <inertial> elements; a link has at most one",
+    ),
+    "mesh_scale_zero": (
+        robot(
+            link("a", body=MESH.format(f="m.stl").replace("/>", ' scale="0 1 1"/>', 1)),
+            link("b"),
+            joint("ab", "a", "b"),
+        ),
+        r"link 'a' <collision> #0 <geometry><mesh>: scale='0 1 1' has a zero component",
+    ),
+    "world_not_root": (
+        robot(link("a"), link("world"), joint("aw", "a", "world")),
+        r"link 'world' is the child of joint 'aw'; 'world' is MuJoCo's world body",
+    ),
+    "point_mass_on_a_moving_link": (
+        robot(link("a"), link("b", mass=1, inertia=0), joint("ab", "a", "b")),
+        r"link 'b' moves \(joint 'ab'\) but it has no inertia with three positive principal",
+    ),
+    "massless_link_moving_a_massless_welded_child": (
+        robot(
+            link("a"), link("b", mass=0), link("c", mass=0), joint("ab", "a", "b"),
+            joint("bc", "b", "c", "fixed"),
+        ),
+        r"link 'b' moves \(joint 'ab'\) but has mass 0 \(nor do the links welded to it\)",
+    ),
+    "semidefinite_inertia_on_a_fixed_link": (
+        robot(
+            link("a"),
+            '  <link name="b"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" '
+            'iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>\n',
+            joint("ab", "a", "b", "fixed"),
+        ),
+        r"link 'b' <inertial><inertia> is not positive definite \(principal moments 0, ",
+    ),
+    "ball_limit_with_nonzero_lower": (
+        robot(link("a"), link("b"), joint("ab", "a", "b", "spherical",
+                                          '<limit lower="-1" upper="1"/>')),
+        r"joint 'ab' \(spherical\) <limit lower=-1>: a MuJoCo ball joint limits only",
+    ),
+    "yourdfpy_cannot_read_an_element": (
+        robot(link("a"), link("b"), joint("ab", "a", "b", extra='<calibration rising="x"/>')),
+        r"^joint 'ab': yourdfpy cannot read it \(could not convert string to float: 'x'\)$",
+    ),
 }
 
 
@@ -185,6 +212,176 @@ def test_malformed_input(case, tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(URDFConversionError, match=r"URDF file not found: .*nothing\.urdf"):
         convert(tmp_path / "nothing.urdf")
+
+
+# -- meshes MuJoCo cannot read: the error names the URDF element, not the generated MJCF -----
+
+BAD_MESHES = {
+    "stl_wrong_size": (
+        "bad.stl",
+        b"\0" * 80 + struct.pack("<I", 10) + b"\0" * 100,
+        r"link 'a' <collision> #0: mesh 'bad\.stl' is not a valid STL file \(binary header says "
+        r"10 triangles, so 584 bytes, but the file has 184\)",
+    ),
+    "stl_too_short": (
+        "short.stl",
+        b"\0" * 20,
+        r"link 'a' <collision> #0: mesh 'short\.stl' is not a valid STL file \(20 bytes",
+    ),
+    "dae_truncated": (
+        "bad.dae",
+        b"<?xml version='1.0'?><COLLADA><library_geometries><geometry>",
+        r"link 'a' <collision> #0: cannot read mesh 'bad\.dae': not a valid DAE file",
+    ),
+    "obj_too_few_vertices": (
+        "flat.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        r"link 'a' <collision> #0: MuJoCo cannot use mesh 'flat\.obj': .*at least 4 vertices",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_MESHES))
+def test_unreadable_mesh_names_the_element(case, tmp_path):
+    fname, data, match = BAD_MESHES[case]
+    (tmp_path / fname).write_bytes(data)
+    p = tmp_path / "m.urdf"
+    p.write_text(robot(link("a", body=MESH.format(f=fname)), link("b"), joint("ab", "a", "b")))
+    with pytest.raises(URDFConversionError, match=match) as info:
+        convert(p)
+    assert "\n" not in str(info.value)
+
+
+def test_ascii_stl_is_converted_to_binary(tmp_path):
+    """MuJoCo reads binary STL only; an ASCII STL is converted (trimesh), not refused."""
+    tri = ["0 0 0", "1 0 0", "0 1 0", "0 0 1"]
+    faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    body = "".join(
+        "facet normal 0 0 0\nouter loop\n"
+        + "".join(f"vertex {tri[i]}\n" for i in f)
+        + "endloop\nendfacet\n"
+        for f in faces
+    )
+    (tmp_path / "tet.stl").write_text(f"solid tet\n{body}endsolid tet\n")
+    p = tmp_path / "m.urdf"
+    p.write_text(robot(link("a", body=MESH.format(f="tet.stl")), link("b"), joint("ab", "a", "b")))
+    res = convert(p)
+    data = res.assets["tet.stl"]
+    assert len(data) == 84 + 50 * struct.unpack("<I", data[80:84])[0] == 84 + 50 * 4
+    assert res.compile().nmesh == 1
+
+
+def test_mesh_search_path(tmp_path):
+    """A mesh path relative to a search folder (PyBullet's setAdditionalSearchPath, the
+    converter's mesh_search_path / --mesh-dir): folder/path, then folder/<file name>."""
+    (tmp_path / "assets" / "meshes").mkdir(parents=True)
+    (tmp_path / "assets" / "meshes" / "m.stl").write_bytes(_tetra_stl(1.0))
+    (tmp_path / "assets" / "p.stl").write_bytes(_tetra_stl(2.0))
+    (tmp_path / "urdf").mkdir()
+    p = tmp_path / "urdf" / "m.urdf"
+    p.write_text(
+        robot(
+            link("a", body=MESH.format(f="meshes/m.stl")),
+            link("b", body=MESH.format(f="package://pkg/somewhere/p.stl")),
+            joint("ab", "a", "b"),
+        )
+    )
+    with pytest.raises(URDFConversionError, match=r"mesh file 'meshes/m\.stl' not found"):
+        convert(p)
+    res = convert(p, ConversionConfig(mesh_search_path=(str(tmp_path / "assets"),)))
+    assert sorted(res.assets) == ["m.stl", "p.stl"]
+
+
+def _tetra_stl(size: float) -> bytes:
+    verts = [(0, 0, 0), (size, 0, 0), (0, size, 0), (0, 0, size)]
+    faces = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+    out = b"\0" * 80 + struct.pack("<I", len(faces))
+    for f in faces:
+        out += struct.pack("<3f", 0, 0, 0)
+        for i in f:
+            out += struct.pack("<3f", *verts[i])
+        out += b"\0\0"
+    return out
+
+
+# -- what MuJoCo's import accepts with an interpretation: a warning, or an error in strict mode
+
+LENIENT = {
+    "limit_lower_above_upper": (
+        robot(
+            link("a"), link("b"), joint("ab", "a", "b", "revolute", '<limit lower="1" upper="-1"/>')
+        ),
+        r"joint 'ab' <limit>: lower 1 > upper -1",
+        lambda m: not m.jnt_limited[m.joint("ab").id],
+    ),
+    "mimic_on_a_fixed_joint": (
+        robot(
+            link("a"), link("b"), link("c"), joint("ab", "a", "b"),
+            joint("bc", "b", "c", "fixed", '<mimic joint="ab"/>'),
+        ),
+        r"joint 'bc' <mimic> targets joint 'ab': joint 'bc' is fixed",
+        lambda m: m.neq == 0,
+    ),
+    "mimic_targets_a_fixed_joint": (
+        robot(
+            link("a"), link("b"), link("c"), joint("ab", "a", "b", "fixed"),
+            joint("bc", "b", "c", "continuous", '<mimic joint="ab"/>'),
+        ),
+        r"joint 'bc' <mimic> targets joint 'ab': joint 'ab' is fixed",
+        lambda m: m.neq == 0,
+    ),
+    "content_after_robot": (
+        robot(*VALID) + "trailing text\n",
+        r"m\.urdf: content after </robot> \(line \d+\): 'trailing text'",
+        lambda m: m.njnt == 2,
+    ),
+    "massless_floating_root": (
+        robot(link("a", mass=0), link("b"), joint("ab", "a", "b")),
+        r"link 'a' is the floating root \(free_joint = true\) but has mass 0",
+        lambda m: m.njnt == 1 and m.jnt_type[0] == 3,  # fixed base: only the hinge
+    ),
+    "nameless_material": (
+        robot(*VALID, '  <material><color rgba="1 0 0 1"/></material>\n'),
+        r"a top-level <material> has no 'name'",
+        lambda m: m.njnt == 2,
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(LENIENT))
+def test_lenient_by_default_strict_refuses(case, tmp_path):
+    text, match, check = LENIENT[case]
+    p = tmp_path / "m.urdf"
+    p.write_text(text)
+    res = convert(p)
+    hits = [w for w in res.report["warnings"] if re.search(match, w)]
+    assert len(hits) == 1, res.report["warnings"]
+    assert check(res.compile())
+    with pytest.raises(URDFConversionError, match=match + r".*\(strict mode\)$"):
+        convert(p, ConversionConfig(strict=True))
+
+
+def test_strict_is_a_config_key(tmp_path):
+    c = tmp_path / "c.toml"
+    c.write_text('strict = true\nmesh_search_path = ["meshes"]\n[xacro_args]\nside = "left"\n')
+    cfg = load_config(c)
+    assert cfg.strict is True and cfg.xacro_args == {"side": "left"}
+    assert cfg.mesh_search_path == (str(tmp_path / "meshes"),)
+    with pytest.raises(URDFConversionError, match=r"strict must be true or false"):
+        config_from_dict({"strict": "yes"})
+
+
+def test_robot_without_name_and_commas_in_numbers(tmp_path):
+    """yourdfpy refused both (a KeyError, 'could not convert string to float: 0.07,')."""
+    p = tmp_path / "nameless.urdf"
+    p.write_text(
+        robot(link("a"), link("b"), joint("ab", "a", "b", extra='<origin xyz="0.07, 0, 0.5"/>'))
+        .replace('<robot name="r">', "<robot>")
+    )
+    res = convert(p, ConversionConfig(free_joint=False))
+    assert res.report["model_name"] == "nameless"
+    m = res.compile()
+    assert list(m.body("b").pos) == pytest.approx([0.07, 0, 0.5])
 
 
 def test_floating_joint_must_be_top_level(tmp_path):

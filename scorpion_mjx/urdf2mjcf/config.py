@@ -15,9 +15,14 @@ TOML layout (every key optional; the values shown are the defaults)::
     ground_clearance = 0.0
     keep_visual = true
     balance_inertia = false
+    strict = false             # true: refuse what MuJoCo's importer accepts with a warning
+    mesh_search_path = []      # more folders to look for mesh files in (relative: to this file)
 
     [package_dirs]             # package name -> folder, for package:// mesh paths
     my_robot_description = "../description"
+
+    [xacro_args]               # name -> value, for a .xacro input
+    prefix = "left_"
 
     [option]
     timestep = 0.002
@@ -132,6 +137,25 @@ class ConversionConfig:
     )
     package_dirs: dict = _f(
         dict, "package_dirs", "*", "package name -> folder for package:// URIs.", factory=True
+    )
+    mesh_search_path: tuple = _f(
+        (),
+        "",
+        "mesh_search_path",
+        "Folders searched for a mesh not found where its filename says (relative to the URDF "
+        "or package): folder/filename, then folder/<file name alone> (PyBullet's "
+        "setAdditionalSearchPath, MuJoCo's meshdir).",
+    )
+    strict: bool = _f(
+        False,
+        "",
+        "strict",
+        "Refuse input that MuJoCo's URDF import accepts with an interpretation (lower > upper, "
+        "transmissions that map to no actuator, a mimic on a fixed joint, a massless floating "
+        "root, trailing content after </robot>); False: apply it and warn.",
+    )
+    xacro_args: dict = _f(
+        dict, "xacro_args", "*", "xacro argument name -> value for a .xacro input.", factory=True
     )
 
     # -- [option] ----------------------------------------------------------------------------
@@ -337,6 +361,15 @@ def validate_config(cfg: ConversionConfig) -> None:
     for pkg, d in cfg.package_dirs.items():
         if not isinstance(d, str):
             raise URDFConversionError(f"config: package_dirs.{pkg} must be a path string")
+    dirs = cfg.mesh_search_path
+    if isinstance(dirs, str) or not all(isinstance(d, str) for d in dirs):
+        raise URDFConversionError("config: mesh_search_path must be a list of folder strings")
+    put("mesh_search_path", tuple(dirs))
+    if not isinstance(cfg.strict, bool):
+        raise URDFConversionError(f"config: strict must be true or false, got {cfg.strict!r}")
+    for k, v in cfg.xacro_args.items():
+        if not isinstance(v, str):
+            raise URDFConversionError(f"config: xacro_args.{k} must be a string, got {v!r}")
 
 
 def _field_table() -> dict[tuple[str, str], dataclasses.Field]:
@@ -363,6 +396,22 @@ def config_from_dict(data: dict[str, Any], base_dir: str | Path | None = None) -
                     p = Path(base_dir) / p
                 dirs[pkg] = str(p)
             kwargs["package_dirs"] = dirs
+        elif key == "xacro_args":
+            if not isinstance(value, dict):
+                raise URDFConversionError("config: [xacro_args] must be a table")
+            kwargs["xacro_args"] = dict(value)
+        elif key == "mesh_search_path":
+            if isinstance(value, str) or not isinstance(value, list):
+                raise URDFConversionError("config: mesh_search_path must be a list of folders")
+            paths = []
+            for d in value:
+                if not isinstance(d, str):
+                    raise URDFConversionError("config: mesh_search_path entries must be strings")
+                p = Path(d)
+                if base_dir is not None and not p.is_absolute():
+                    p = Path(base_dir) / p
+                paths.append(str(p))
+            kwargs["mesh_search_path"] = tuple(paths)
         elif key in sections and isinstance(value, dict):
             for sub, v in value.items():
                 f = table.get((key, sub))
@@ -378,7 +427,8 @@ def config_from_dict(data: dict[str, Any], base_dir: str | Path | None = None) -
 
 def load_config(path: str | Path) -> ConversionConfig:
     """Read a TOML config file. Unknown keys raise :class:`URDFConversionError` naming them;
-    relative ``package_dirs`` are taken relative to the config file's folder."""
+    relative ``package_dirs`` and ``mesh_search_path`` entries are taken relative to the config
+    file's folder."""
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())

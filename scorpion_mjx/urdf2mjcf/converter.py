@@ -19,11 +19,12 @@ import numpy as np
 
 from scorpion_mjx.urdf2mjcf.actuators import build_actuators
 from scorpion_mjx.urdf2mjcf.config import ConversionConfig
-from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
+from scorpion_mjx.urdf2mjcf.errors import Issues, URDFConversionError
 from scorpion_mjx.urdf2mjcf.loops import add_loop_sites, check_and_close, loop_exclusions
-from scorpion_mjx.urdf2mjcf.model import build_robot
+from scorpion_mjx.urdf2mjcf.model import RobotSpec, build_robot
 from scorpion_mjx.urdf2mjcf.parsing import parse_urdf
 from scorpion_mjx.urdf2mjcf.writer import RobotWriter, header, scene_xml
+from scorpion_mjx.urdf2mjcf.xacro_input import is_xacro, run_xacro
 
 COLLISION_GROUP = 3
 
@@ -84,9 +85,25 @@ def _compile(
         raise URDFConversionError(f"MuJoCo rejected the converted model: {msg}") from None
 
 
-def _compile_tree(writer: RobotWriter, robot, cfg, assets) -> mujoco.MjModel:
+def _mesh_error(e: URDFConversionError, robot: RobotSpec) -> URDFConversionError:
+    """MuJoCo's error about a mesh asset -> the same error naming the URDF element(s) that use
+    the mesh file, so that the message points into the URDF, not into the generated MJCF."""
+    hit = re.search(r"Element name '([^']+)'", str(e))
+    mesh = next((m for m in robot.meshes.meshes if hit and m.name == hit.group(1)), None)
+    if mesh is None:
+        return e
+    users = robot.meshes.users.get(mesh.name, [])
+    where = users[0] if users else f"mesh '{mesh.file}'"
+    more = f" (and {len(users) - 1} more)" if len(users) > 1 else ""
+    reason = str(e).removeprefix("MuJoCo rejected the converted model: ")
+    reason = re.sub(r"\s*Element name '[^']+', id \d+.*$", "", reason).removeprefix("Error: ")
+    return URDFConversionError(f"{where}{more}: MuJoCo cannot use mesh '{mesh.file}': {reason}")
+
+
+def _compile_tree(writer: RobotWriter, robot: RobotSpec, cfg, assets) -> mujoco.MjModel:
     """Compile the tree (root at the origin). Meshes MuJoCo finds too flat for a volume
-    (open or planar visual meshes) are switched to inertia="shell" and the compile retried."""
+    (open or planar visual meshes) are switched to inertia="shell" and the compile retried;
+    any other mesh error is reported against the URDF element that uses the mesh."""
     by_name = {m.name: m for m in robot.meshes.meshes}
     while True:
         try:
@@ -95,7 +112,7 @@ def _compile_tree(writer: RobotWriter, robot, cfg, assets) -> mujoco.MjModel:
             hit = re.search(r"mesh volume is too small: (\S+)", str(e))
             mesh = by_name.get(hit.group(1)) if hit else None
             if mesh is None or mesh.shell:
-                raise
+                raise _mesh_error(e, robot) from None
             mesh.shell = True
 
 
@@ -134,19 +151,26 @@ def lowest_collision_z(m: mujoco.MjModel, d: mujoco.MjData) -> float | None:
 
 def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> ConversionResult:
     """Convert a URDF (tree + ``<loop_joint>`` + ``<transmission>`` + ``<mimic>``) to MJCF.
+    A ``*.xacro`` file is expanded first (``cfg.xacro_args``; needs the ``xacro`` package).
 
-    ``report`` keys: urdf, model_name, nlinks, nbody (MuJoCo's, world included), njnt, nq, nv,
-    ngeom, nsite, nmesh, nloops, neq, nexclude, nactuators, total_mass, root_pos, actuators
-    (name -> type), loops (name -> gap at q = 0 in m).
+    ``report`` keys: urdf, model_name, root_link, nlinks, nbody (MuJoCo's, world included),
+    njnt, nq, nv, ngeom, nsite, nmesh, nloops, neq, nexclude, nactuators, total_mass, root_pos,
+    free_joint (its name, or None for a fixed base), actuators (name -> type), loops (name ->
+    gap at q = 0 in m), skipped_geoms, warnings (every interpretation the converter applied;
+    with ``cfg.strict`` those marked lenient are errors instead).
     """
     cfg = cfg or ConversionConfig()
     urdf_path = Path(urdf_path)
-    urdf = parse_urdf(urdf_path)
+    issues = Issues(strict=cfg.strict)
+    data = None
+    if is_xacro(urdf_path):
+        data = run_xacro(urdf_path, cfg.xacro_args, cfg.package_dirs)
+    urdf = parse_urdf(urdf_path, issues, data)
     if not cfg.model_name:
         cfg = dataclasses.replace(cfg, model_name=urdf.name)
-    robot = build_robot(urdf, cfg)
+    robot = build_robot(urdf, cfg, issues)
     add_loop_sites(robot)
-    actuators = build_actuators(urdf, cfg)
+    actuators = build_actuators(urdf, cfg, robot, issues)
     writer = RobotWriter(cfg, robot)
     assets = dict(robot.meshes.files)
 
@@ -186,6 +210,7 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     report = {
         "urdf": name,
         "model_name": cfg.model_name,
+        "root_link": urdf.root,
         "nlinks": len(urdf.links),
         "nbody": int(m.nbody),
         "njnt": int(m.njnt),
@@ -200,10 +225,11 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
         "nactuators": int(m.nu),
         "total_mass": float(np.sum(m.body_mass)),
         "root_pos": [float(x) for x in root_pos],
+        "free_joint": robot.free_joint.name if robot.free_joint is not None else None,
         "actuators": {a.name: a.tag for a in actuators},
         "loops": gaps,
         "skipped_geoms": list(robot.skipped_geoms),
-        "warnings": list(robot.warnings),
+        "warnings": list(issues.warnings),
     }
     return ConversionResult(robot_xml, scene, assets, report, cfg)
 

@@ -1,26 +1,45 @@
 """Mesh files: resolve URDF mesh URIs and turn them into MJCF mesh assets.
 
-STL and OBJ files are copied as they are; other formats trimesh reads (DAE, PLY, ...) are
-converted to binary STL. Asset file names are deterministic: the source file's stem (made safe),
-with a numeric suffix when two different sources share a stem.
+Binary STL and OBJ files are copied as they are (a binary STL is checked first: MuJoCo's reader
+would otherwise fail inside the compiled model); ASCII STL and the other formats trimesh reads
+(DAE, PLY, ...) are converted to binary STL. Asset file names are deterministic: the source
+file's stem (made safe), with a numeric suffix when two different sources share a stem.
 """
 
 from __future__ import annotations
 
 import re
+import struct
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
 
 NATIVE = (".stl", ".obj")
+#: MuJoCo's STL reader refuses files with more faces than this (stl_decoder, MuJoCo 4.1).
+MAX_STL_FACES = 200_000
 
 
-def resolve_mesh(uri: str, urdf_dir: Path, package_dirs: dict[str, str], where: str) -> Path:
+def _search(rel: str, search_path: Sequence[str]) -> list[Path]:
+    out = []
+    for d in search_path:
+        out.append(Path(d) / rel)
+        out.append(Path(d) / Path(rel).name)
+    return out
+
+
+def resolve_mesh(
+    uri: str,
+    urdf_dir: Path,
+    package_dirs: dict[str, str],
+    where: str,
+    search_path: Sequence[str] = (),
+) -> Path:
     """``package://pkg/rest``: ``package_dirs[pkg]``, else a folder named ``pkg`` in the URDF's
     folder or any ancestor (or an ancestor itself named ``pkg``). ``file://`` and plain paths:
-    relative to the URDF's folder."""
-    looked: list[Path] = []
+    relative to the URDF's folder. Either way, if not found there: each folder ``d`` of
+    ``search_path`` as ``d/rest`` then ``d/<file name>``."""
     if uri.startswith("package://"):
         rest = uri[len("package://") :]
         pkg, _, sub = rest.partition("/")
@@ -32,21 +51,27 @@ def resolve_mesh(uri: str, urdf_dir: Path, package_dirs: dict[str, str], where: 
             if anc.name == pkg:
                 candidates.append(anc / sub)
             candidates.append(anc / pkg / sub)
+        candidates += _search(rest, search_path) + _search(sub, search_path)
         for c in candidates:
-            looked.append(c)
             if c.is_file():
                 return c
+        searched = ", the mesh search path" if search_path else ""
         raise URDFConversionError(
             f"{where}: mesh '{uri}' not found (package '{pkg}' searched in package_dirs, the "
-            f"URDF's folder and its ancestors)"
+            f"URDF's folder and its ancestors{searched})"
         )
     p = uri[len("file://") :] if uri.startswith("file://") else uri
     path = Path(p)
     if not path.is_absolute():
         path = urdf_dir / path
-    if not path.is_file():
-        raise URDFConversionError(f"{where}: mesh file '{uri}' not found (looked at {path})")
-    return path
+    if path.is_file():
+        return path
+    if not Path(p).is_absolute():
+        for c in _search(p, search_path):
+            if c.is_file():
+                return c
+    also = f" and in the mesh search path {list(search_path)}" if search_path else ""
+    raise URDFConversionError(f"{where}: mesh file '{uri}' not found (looked at {path}{also})")
 
 
 def _safe(stem: str) -> str:
@@ -72,16 +97,18 @@ class MeshLibrary:
     meshes: list[MeshAsset] = field(default_factory=list)
     _by_key: dict[tuple[str, tuple[float, ...]], MeshAsset] = field(default_factory=dict)
     _names: set[str] = field(default_factory=set)
+    users: dict[str, list[str]] = field(default_factory=dict)  # mesh name -> URDF elements
 
     def _file_for(self, src: Path, where: str) -> str:
         src = src.resolve()
         if src in self._by_source:
             return self._by_source[src]
         ext = src.suffix.lower()
-        if ext in NATIVE:
-            data = src.read_bytes()
-        else:
-            data = _convert_to_stl(src, where)
+        data = src.read_bytes()
+        if ext == ".stl" and not _is_binary_stl(data, src, where):
+            data = convert_to_stl(src, where)  # ASCII STL: MuJoCo reads binary STL only
+        elif ext not in NATIVE:
+            data = convert_to_stl(src, where)
             ext = ".stl"
         for existing, blob in self.files.items():  # identical bytes: share one file
             if blob == data and existing.endswith(ext):
@@ -104,6 +131,7 @@ class MeshLibrary:
             sc = sc * 3
         key = (fname, sc)
         if key in self._by_key:
+            self.users[self._by_key[key].name].append(where)
             return self._by_key[key]
         base = Path(fname).stem
         name = base
@@ -115,17 +143,49 @@ class MeshLibrary:
         asset = MeshAsset(name=name, file=fname, scale=sc)  # type: ignore[arg-type]
         self._by_key[key] = asset
         self.meshes.append(asset)
+        self.users[name] = [where]
         return asset
 
 
-def _convert_to_stl(src: Path, where: str) -> bytes:
+def _is_binary_stl(data: bytes, src: Path, where: str) -> bool:
+    """True for a well-formed binary STL, False for an ASCII one; raise for a corrupt file."""
+    head = data[:512].lstrip()
+    if head.startswith(b"solid") and b"facet" in data[:4096]:
+        n = struct.unpack("<I", data[80:84])[0] if len(data) >= 84 else -1
+        if len(data) != 84 + 50 * n:  # ASCII (a binary header may start with "solid" too)
+            return False
+    if len(data) < 84:
+        raise URDFConversionError(
+            f"{where}: mesh '{src.name}' is not a valid STL file ({len(data)} bytes, shorter "
+            "than a binary STL header)"
+        )
+    n = struct.unpack("<I", data[80:84])[0]
+    if len(data) != 84 + 50 * n:
+        raise URDFConversionError(
+            f"{where}: mesh '{src.name}' is not a valid STL file (binary header says {n} "
+            f"triangles, so {84 + 50 * n} bytes, but the file has {len(data)})"
+        )
+    if not 1 <= n <= MAX_STL_FACES:
+        raise URDFConversionError(
+            f"{where}: mesh '{src.name}' has {n} triangles; MuJoCo reads STL files with 1 to "
+            f"{MAX_STL_FACES}"
+        )
+    return True
+
+
+def convert_to_stl(src: Path, where: str) -> bytes:
+    """Read any mesh format trimesh knows and return it as binary STL bytes."""
     import trimesh
 
     try:
         mesh = trimesh.load(str(src), force="mesh")
     except Exception as e:
-        raise URDFConversionError(f"{where}: cannot read mesh '{src.name}': {e}") from None
-    if mesh.is_empty or len(mesh.faces) == 0:
+        msg = " ".join(str(e).split()) or type(e).__name__
+        kind = src.suffix.lstrip(".").upper() or "mesh"
+        raise URDFConversionError(
+            f"{where}: cannot read mesh '{src.name}': not a valid {kind} file ({msg[:200]})"
+        ) from None
+    if not isinstance(mesh, trimesh.Trimesh) or mesh.is_empty or len(mesh.faces) == 0:
         raise URDFConversionError(f"{where}: mesh '{src.name}' has no triangles")
     data = mesh.export(file_type="stl")
     return bytes(data)

@@ -17,10 +17,18 @@ import numpy as np
 import yourdfpy
 from lxml import etree
 
-from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
+from scorpion_mjx.urdf2mjcf.errors import Issues, URDFConversionError
 
-JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating")
-UNSUPPORTED_JOINT_TYPES = ("planar",)
+#: URDF joint types, plus PyBullet's ``spherical`` (a MuJoCo ball joint, as MuJoCo's import).
+JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical")
+#: Types a <mimic> can sit on or target: MuJoCo's joint equality couples two 1-dof joints.
+MIMIC_TYPES = ("revolute", "continuous", "prismatic")
+#: Attributes read as numbers: commas in them are separators (PyBullet reads "0.07, 0, 1").
+NUMERIC_ATTRS = (
+    "xyz", "rpy", "size", "scale", "rgba", "radius", "length", "value", "ixx", "ixy", "ixz",
+    "iyy", "iyz", "izz", "lower", "upper", "effort", "velocity", "damping", "friction",
+    "multiplier", "offset",
+)
 LOOP_TYPES = ("revolute", "continuous", "ball", "spherical", "fixed")
 GEOMETRY_TAGS = ("box", "cylinder", "sphere", "mesh")
 
@@ -156,23 +164,44 @@ def _text(el) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def _read_xml(path: Path) -> etree._Element:
-    if not path.is_file():
-        raise URDFConversionError(f"URDF file not found: {path}")
-    data = path.read_bytes()
+def _parse_bytes(data: bytes) -> etree._Element:
     parser = etree.XMLParser(remove_blank_text=True, remove_comments=True)
     try:
-        root = etree.parse(io.BytesIO(data), parser).getroot()
-    except etree.XMLSyntaxError as e:
-        # some URDFs declare <?xml version="0.0"?>, which lxml refuses but other URDF
-        # readers accept: retry once without the declaration
+        return etree.parse(io.BytesIO(data), parser).getroot()
+    except etree.XMLSyntaxError:
+        # some URDFs declare <?xml version="0.0"?> (or put blank lines before the
+        # declaration), which lxml refuses but other URDF readers accept: retry once without it
         stripped = re.sub(rb"^\s*<\?xml[^>]*\?>", b"", data, count=1)
-        try:
-            if stripped == data:
-                raise
-            root = etree.parse(io.BytesIO(stripped), parser).getroot()
-        except etree.XMLSyntaxError:
+        if stripped == data:
+            raise
+        return etree.parse(io.BytesIO(stripped), parser).getroot()
+
+
+def _read_xml(path: Path, issues: Issues, data: bytes | None = None) -> etree._Element:
+    if data is None:
+        if not path.is_file():
+            raise URDFConversionError(f"URDF file not found: {path}")
+        data = path.read_bytes()
+    try:
+        root = _parse_bytes(data)
+    except etree.XMLSyntaxError as e:
+        # content after </robot> (a NUL byte, a second element, stray text): MuJoCo's reader
+        # stops at the end of the first element; so does this one, with a warning
+        end = data.find(b"</robot>")
+        tail = data[end + len(b"</robot>") :] if end >= 0 else b""
+        root = None
+        if tail.strip():
+            try:
+                root = _parse_bytes(data[: end + len(b"</robot>")])
+            except etree.XMLSyntaxError:
+                root = None
+        if root is None:
             raise URDFConversionError(f"cannot parse URDF XML {path}: {e}") from None
+        line = data[:end].count(b"\n") + 1
+        shown = tail.strip()[:40].decode(errors="replace")
+        issues.lenient(
+            f"{path.name}: content after </robot> (line {line}): {shown!r}", "ignored"
+        )
     if root.tag != "robot":
         raise URDFConversionError(f"{path}: root element is <{root.tag}>, expected <robot>")
     return root
@@ -194,7 +223,12 @@ def _check_geometry(el, where: str) -> None:
     elif shape.tag == "mesh":
         if not shape.get("filename"):
             raise URDFConversionError(f"{w} is missing the 'filename' attribute")
-        floats(shape, "scale", (1, 3), w, (1, 1, 1))
+        scale = floats(shape, "scale", (1, 3), w, (1, 1, 1))
+        if np.any(scale == 0):
+            raise URDFConversionError(
+                f"{w}: scale={shape.get('scale')!r} has a zero component (the mesh would have "
+                "no volume; MuJoCo refuses it)"
+            )
     else:
         raise URDFConversionError(f"{where}: unsupported geometry <{shape.tag}>")
     _origin(el, where)
@@ -207,7 +241,13 @@ def _check_material(m, where: str) -> None:
 
 
 def _read_inertial(link_el, where: str) -> Inertial | None:
-    el = link_el.find("inertial")
+    els = link_el.findall("inertial")
+    if len(els) > 1:
+        raise URDFConversionError(
+            f"{where} has {len(els)} <inertial> elements; a link has at most one (MuJoCo "
+            "refuses the file too)"
+        )
+    el = els[0] if els else None
     if el is None:
         return None
     w = f"{where} <inertial>"
@@ -233,8 +273,6 @@ def _check_joint(j, name: str, links: set[str]) -> tuple[str, str]:
     jtype = j.get("type")
     if jtype is None:
         raise URDFConversionError(f"{w} is missing the 'type' attribute")
-    if jtype in UNSUPPORTED_JOINT_TYPES:
-        raise URDFConversionError(f"{w}: joint type '{jtype}' is unsupported")
     if jtype not in JOINT_TYPES:
         raise URDFConversionError(
             f"{w} has unknown type '{jtype}' (expected one of {', '.join(JOINT_TYPES)})"
@@ -263,11 +301,6 @@ def _check_joint(j, name: str, links: set[str]) -> tuple[str, str]:
     if dyn is not None:
         for k in ("damping", "friction"):
             scalar(dyn, k, f"{w} <dynamics>")
-    if jtype in ("revolute", "prismatic") and lim is not None:
-        lo = scalar(lim, "lower", f"{w} <limit>", 0.0)
-        hi = scalar(lim, "upper", f"{w} <limit>", 0.0)
-        if lo > hi:
-            raise URDFConversionError(f"{w} <limit>: lower {lo} > upper {hi}")
     return ends[0], ends[1]
 
 
@@ -325,62 +358,73 @@ def normalise_interface(text: str) -> str | None:
     return s if s in ("velocity", "position", "effort") else None
 
 
-def _read_transmissions(root, joint_names: set[str]) -> list[TransmissionSpec]:
+def _read_transmission(el, tname: str, joint_names: set[str]) -> TransmissionSpec:
+    """One ``<transmission>``; raises :class:`URDFConversionError` if it maps to no actuator."""
+    w = f"transmission '{tname}'"
+    jels = el.findall("joint")
+    if len(jels) != 1:
+        raise URDFConversionError(
+            f"{w} has {len(jels)} <joint> elements; only single-joint transmissions are supported"
+        )
+    jel = jels[0]
+    jname = jel.get("name")
+    if not jname:
+        raise URDFConversionError(f"{w} <joint> is missing the 'name' attribute")
+    if jname not in joint_names:
+        raise URDFConversionError(f"{w} refers to unknown joint '{jname}'")
+    aels = el.findall("actuator")
+    if len(aels) > 1:
+        raise URDFConversionError(f"{w} has {len(aels)} <actuator> elements; expected one")
+    ael = aels[0] if aels else None
+    aname = (ael.get("name") if ael is not None else None) or tname
+    hw = jel.findall("hardwareInterface") + jel.findall("hardware_interface")
+    if not hw and ael is not None:
+        hw = ael.findall("hardwareInterface") + ael.findall("hardware_interface")
+    if not hw:
+        raise URDFConversionError(f"{w} has no <hardwareInterface>")
+    iface = normalise_interface(_text(hw[0]))
+    if iface is None:
+        raise URDFConversionError(
+            f"{w} has unknown hardware interface '{_text(hw[0])}' "
+            "(expected Velocity/Position/EffortJointInterface)"
+        )
+    reduction = 1.0
+    if ael is not None:
+        red = ael.find("mechanicalReduction")
+        if red is None:
+            red = ael.find("mechanical_reduction")
+        if red is None:
+            red = el.find("mechanicalReduction")
+        if red is not None:
+            try:
+                reduction = float(_text(red))
+            except ValueError:
+                raise URDFConversionError(
+                    f"{w} <mechanicalReduction> {_text(red)!r} is not a number"
+                ) from None
+            if not math.isfinite(reduction) or reduction == 0:
+                raise URDFConversionError(f"{w} <mechanicalReduction> must be non-zero")
+    return TransmissionSpec(tname, aname, jname, iface, reduction)
+
+
+def _read_transmissions(root, joint_names: set[str], issues: Issues) -> list[TransmissionSpec]:
+    """Every ``<transmission>`` that maps to an actuator; each other one is a warning (MuJoCo's
+    import ignores all of them), or an error in strict mode."""
     out: list[TransmissionSpec] = []
     actuators: set[str] = set()
     for i, el in enumerate(root.findall("transmission")):
         tname = el.get("name") or f"transmission{i}"
-        w = f"transmission '{tname}'"
-        jels = el.findall("joint")
-        if len(jels) != 1:
-            raise URDFConversionError(
-                f"{w} has {len(jels)} <joint> elements; only single-joint transmissions "
-                "are supported"
-            )
-        jel = jels[0]
-        jname = jel.get("name")
-        if not jname:
-            raise URDFConversionError(f"{w} <joint> is missing the 'name' attribute")
-        if jname not in joint_names:
-            raise URDFConversionError(f"{w} refers to unknown joint '{jname}'")
-        aels = el.findall("actuator")
-        if len(aels) > 1:
-            raise URDFConversionError(f"{w} has {len(aels)} <actuator> elements; expected one")
-        ael = aels[0] if aels else None
-        aname = (ael.get("name") if ael is not None else None) or tname
-        if aname in actuators:
-            raise URDFConversionError(f"{w}: duplicate actuator name '{aname}'")
-        actuators.add(aname)
-        hw = [h for h in jel.findall("hardwareInterface")] + [
-            h for h in jel.findall("hardware_interface")
-        ]
-        if not hw and ael is not None:
-            hw = ael.findall("hardwareInterface") + ael.findall("hardware_interface")
-        if not hw:
-            raise URDFConversionError(f"{w} has no <hardwareInterface>")
-        iface = normalise_interface(_text(hw[0]))
-        if iface is None:
-            raise URDFConversionError(
-                f"{w} has unknown hardware interface '{_text(hw[0])}' "
-                "(expected Velocity/Position/EffortJointInterface)"
-            )
-        reduction = 1.0
-        if ael is not None:
-            red = ael.find("mechanicalReduction")
-            if red is None:
-                red = ael.find("mechanical_reduction")
-            if red is None:
-                red = el.find("mechanicalReduction")
-            if red is not None:
-                try:
-                    reduction = float(_text(red))
-                except ValueError:
-                    raise URDFConversionError(
-                        f"{w} <mechanicalReduction> {_text(red)!r} is not a number"
-                    ) from None
-                if not math.isfinite(reduction) or reduction == 0:
-                    raise URDFConversionError(f"{w} <mechanicalReduction> must be non-zero")
-        out.append(TransmissionSpec(tname, aname, jname, iface, reduction))
+        try:
+            t = _read_transmission(el, tname, joint_names)
+            if t.actuator in actuators:
+                raise URDFConversionError(
+                    f"transmission '{tname}': duplicate actuator name '{t.actuator}'"
+                )
+        except URDFConversionError as e:
+            issues.lenient(str(e), "skipped: no actuator for it")
+            continue
+        actuators.add(t.actuator)
+        out.append(t)
     return out
 
 
@@ -408,10 +452,43 @@ def _check_graph(parent_of: dict[str, str], links: list[str]) -> str:
     return roots[0]
 
 
-def parse_urdf(path: str | Path) -> ParsedURDF:
-    """Validate and read a URDF file."""
+def _normalise_numbers(root) -> None:
+    """Commas in number lists -> spaces, so that yourdfpy reads what :func:`floats` read."""
+    for el in root.iter():
+        for k in NUMERIC_ATTRS:
+            v = el.get(k)
+            if v is not None and "," in v:
+                el.set(k, v.replace(",", " "))
+
+
+def _yourdfpy_robot(root, name: str) -> yourdfpy.Robot:
+    """yourdfpy's dataclasses for links, joints and materials, one element at a time, so that
+    an element yourdfpy cannot read is named in the error."""
+    robot = yourdfpy.Robot(name=name)
+    readers = (
+        ("link", yourdfpy.URDF._parse_link, robot.links),
+        ("joint", yourdfpy.URDF._parse_joint, robot.joints),
+        ("material", yourdfpy.URDF._parse_material, robot.materials),
+    )
+    for tag, read, into in readers:
+        for el in root.findall(tag):
+            try:
+                into.append(read(el))
+            except Exception as e:
+                msg = " ".join(str(e).split()) or type(e).__name__
+                raise URDFConversionError(
+                    f"{tag} '{el.get('name')}': yourdfpy cannot read it ({msg})"
+                ) from None
+    return robot
+
+
+def parse_urdf(
+    path: str | Path, issues: Issues | None = None, data: bytes | None = None
+) -> ParsedURDF:
+    """Validate and read a URDF file (or ``data``, the file's text, e.g. from xacro)."""
     path = Path(path)
-    root = _read_xml(path)
+    issues = issues if issues is not None else Issues()
+    root = _read_xml(path, issues, data)
 
     # links
     link_names: list[str] = []
@@ -458,6 +535,12 @@ def parse_urdf(path: str | Path) -> ParsedURDF:
         parent_joint_name[child] = name
     joint_set = set(joint_names)
     root_link = _check_graph(parent_of, link_names)
+    if root_link != "world" and "world" in link_set:
+        raise URDFConversionError(
+            f"link 'world' is the child of joint '{parent_joint_name['world']}'; 'world' is "
+            "MuJoCo's world body, so only the root link may be named 'world'"
+        )
+    joint_type = {el.get("name"): el.get("type") for el in root.findall("joint")}
 
     # mimic
     mimics: list[MimicSpec] = []
@@ -474,6 +557,15 @@ def parse_urdf(path: str | Path) -> ParsedURDF:
             raise URDFConversionError(f"{w} refers to unknown joint '{target}'")
         if target == name:
             raise URDFConversionError(f"{w} refers to itself")
+        bad = [(j, joint_type[j]) for j in (name, target) if joint_type[j] not in MIMIC_TYPES]
+        if bad:
+            what = " and ".join(f"joint '{j}' is {t}" for j, t in bad)
+            issues.lenient(
+                f"{w} targets joint '{target}': {what}, but a mimic couples two revolute, "
+                "continuous or prismatic joints",
+                "mimic ignored (as MuJoCo's import does)",
+            )
+            continue
         mimics.append(
             MimicSpec(name, target, scalar(m, "multiplier", w, 1.0), scalar(m, "offset", w, 0.0))
         )
@@ -483,20 +575,20 @@ def parse_urdf(path: str | Path) -> ParsedURDF:
     for el in root.findall("material"):
         name = el.get("name")
         if not name:
-            raise URDFConversionError("a top-level <material> is missing the 'name' attribute")
+            issues.lenient("a top-level <material> has no 'name'", "ignored (nothing refers to it)")
+            root.remove(el)
+            continue
         _check_material(el, f"material '{name}'")
         c = el.find("color")
         if c is not None:
             materials[name] = tuple(floats(c, "rgba", 4, "", (1, 1, 1, 1)))
 
     loops = _read_loops(root, link_set, joint_set)
-    transmissions = _read_transmissions(root, joint_set)
+    transmissions = _read_transmissions(root, joint_set, issues)
 
     # yourdfpy: links / joints / materials as dataclasses
-    try:
-        robot = yourdfpy.URDF._parse_robot(xml_element=root)
-    except Exception as e:  # pragma: no cover - validated above
-        raise URDFConversionError(f"{path}: yourdfpy cannot read the URDF: {e}") from None
+    _normalise_numbers(root)
+    robot = _yourdfpy_robot(root, root.get("name") or path.stem)
     links = {ln.name: ln for ln in robot.links}
     joints = {j.name: j for j in robot.joints}
     parent_joint = {c: joints[jn] for c, jn in parent_joint_name.items()}

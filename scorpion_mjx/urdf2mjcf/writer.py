@@ -139,12 +139,12 @@ class RobotWriter:
 
     def _body_contents(self, el, b: BodySpec) -> None:
         cfg = self.cfg
-        if b.joint is not None:
-            j = b.joint
+        for j in b.joints:
             if j.mjcf_type == "free":
                 _sub(el, "freejoint", name=j.name)
             else:
-                je = _sub(el, "joint", name=j.name, type=j.mjcf_type, axis=fmtv(j.axis))
+                axis = None if j.mjcf_type == "ball" else fmtv(j.axis)
+                je = _sub(el, "joint", name=j.name, type=j.mjcf_type, axis=axis)
                 if j.range is not None:
                     je.set("range", fmtv(j.range))
                 for attr, dflt in (
@@ -156,12 +156,14 @@ class RobotWriter:
                     if fmt(val) != fmt(dflt):
                         je.set(attr, fmt(val))
         if b.inertial is not None:
+            point = b.inertial.point
             _sub(
                 el,
                 "inertial",
                 pos=fmtv(b.inertial.pos),
                 mass=fmt(b.inertial.mass),
-                fullinertia=fmtv(b.inertial.fullinertia, zero=0.0),
+                diaginertia="0 0 0" if point else None,
+                fullinertia=None if point else fmtv(b.inertial.fullinertia, zero=0.0),
             )
         for g in b.geoms:
             self._geom(el, g)
