@@ -167,7 +167,8 @@ def test_interface_on_the_actuator_element_is_accepted(tmp_path):
         ),
         (
             '  <transmission name="t"><joint name="j_vel"><hardwareInterface>velocity'
-            '</hardwareInterface></joint><joint name="j_pos"/><actuator name="x"/></transmission>\n',
+            '</hardwareInterface></joint><joint name="j_pos"/><actuator name="x"/>'
+            "</transmission>\n",
             None,
             r"transmission 't' has 2 <joint> elements; only single-joint",
         ),

@@ -137,13 +137,11 @@ CASES = {
     ),
     "unknown_geometry": (
         robot(
-            link(
-                "a", body='<visual><geometry><capsule radius="1" length="1"/></geometry></visual>'
-            ),
+            link("a", body='<visual><geometry><cone radius="1" length="1"/></geometry></visual>'),
             link("b"),
             joint("ab", "a", "b"),
         ),
-        r"link 'a' <visual> #0: unsupported geometry <capsule>",
+        r"link 'a' <visual> #0: unsupported geometry <cone>",
     ),
     "mimic_unknown_joint": (
         robot(link("a"), link("b"), joint("ab", "a", "b", extra='<mimic joint="zz"/>')),
@@ -151,8 +149,12 @@ CASES = {
     ),
     # -- what MuJoCo's import refuses, refused by the converter naming the element ----------
     "two_inertials": (
-        robot(link("a"), f'  <link name="b">{INERTIAL.format(m=1, i=1e-3)}'
-              f'{INERTIAL.format(m=2, i=1e-3)}</link>\n', joint("ab", "a", "b")),
+        robot(
+            link("a"),
+            f'  <link name="b">{INERTIAL.format(m=1, i=1e-3)}'
+            f"{INERTIAL.format(m=2, i=1e-3)}</link>\n",
+            joint("ab", "a", "b"),
+        ),
         r"link 'b' has 2 <inertial> elements; a link has at most one",
     ),
     "mesh_scale_zero": (
@@ -173,7 +175,10 @@ CASES = {
     ),
     "massless_link_moving_a_massless_welded_child": (
         robot(
-            link("a"), link("b", mass=0), link("c", mass=0), joint("ab", "a", "b"),
+            link("a"),
+            link("b", mass=0),
+            link("c", mass=0),
+            joint("ab", "a", "b"),
             joint("bc", "b", "c", "fixed"),
         ),
         r"link 'b' moves \(joint 'ab'\) but has mass 0 \(nor do the links welded to it\)",
@@ -188,8 +193,11 @@ CASES = {
         r"link 'b' <inertial><inertia> is not positive definite \(principal moments 0, ",
     ),
     "ball_limit_with_nonzero_lower": (
-        robot(link("a"), link("b"), joint("ab", "a", "b", "spherical",
-                                          '<limit lower="-1" upper="1"/>')),
+        robot(
+            link("a"),
+            link("b"),
+            joint("ab", "a", "b", "spherical", '<limit lower="-1" upper="1"/>'),
+        ),
         r"joint 'ab' \(spherical\) <limit lower=-1>: a MuJoCo ball joint limits only",
     ),
     "yourdfpy_cannot_read_an_element": (
@@ -316,7 +324,10 @@ LENIENT = {
     ),
     "mimic_on_a_fixed_joint": (
         robot(
-            link("a"), link("b"), link("c"), joint("ab", "a", "b"),
+            link("a"),
+            link("b"),
+            link("c"),
+            joint("ab", "a", "b"),
             joint("bc", "b", "c", "fixed", '<mimic joint="ab"/>'),
         ),
         r"joint 'bc' <mimic> targets joint 'ab': joint 'bc' is fixed",
@@ -324,7 +335,10 @@ LENIENT = {
     ),
     "mimic_targets_a_fixed_joint": (
         robot(
-            link("a"), link("b"), link("c"), joint("ab", "a", "b", "fixed"),
+            link("a"),
+            link("b"),
+            link("c"),
+            joint("ab", "a", "b", "fixed"),
             joint("bc", "b", "c", "continuous", '<mimic joint="ab"/>'),
         ),
         r"joint 'bc' <mimic> targets joint 'ab': joint 'ab' is fixed",
@@ -375,8 +389,9 @@ def test_robot_without_name_and_commas_in_numbers(tmp_path):
     """yourdfpy refused both (a KeyError, 'could not convert string to float: 0.07,')."""
     p = tmp_path / "nameless.urdf"
     p.write_text(
-        robot(link("a"), link("b"), joint("ab", "a", "b", extra='<origin xyz="0.07, 0, 0.5"/>'))
-        .replace('<robot name="r">', "<robot>")
+        robot(
+            link("a"), link("b"), joint("ab", "a", "b", extra='<origin xyz="0.07, 0, 0.5"/>')
+        ).replace('<robot name="r">', "<robot>")
     )
     res = convert(p, ConversionConfig(free_joint=False))
     assert res.report["model_name"] == "nameless"

@@ -79,7 +79,12 @@ def _actuator(t, urdf: ParsedURDF, cfg: ConversionConfig, robot: RobotSpec) -> A
         v = need(velocity, "velocity")
         e = need(effort, "effort")
         return ActuatorSpec(
-            t.actuator, "velocity", t.joint, t.interface, (-v, v), (-e, e),
+            t.actuator,
+            "velocity",
+            t.joint,
+            t.interface,
+            (-v, v),
+            (-e, e),
             {"kv": gains.get("kv", 1.0)},
         )
     if t.interface == "position":
@@ -91,7 +96,12 @@ def _actuator(t, urdf: ParsedURDF, cfg: ConversionConfig, robot: RobotSpec) -> A
             )
         e = need(effort, "effort")
         return ActuatorSpec(
-            t.actuator, "position", t.joint, t.interface, spec.range, (-e, e),
+            t.actuator,
+            "position",
+            t.joint,
+            t.interface,
+            spec.range,
+            (-e, e),
             {"kp": gains.get("kp", 10.0), "kv": gains.get("kv", 0.0)},
         )
     e = need(effort, "effort")

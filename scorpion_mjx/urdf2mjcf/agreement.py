@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 
 from scorpion_mjx.urdf2mjcf.config import ConversionConfig
-from scorpion_mjx.urdf2mjcf.converter import convert
+from scorpion_mjx.urdf2mjcf.converter import convert, mujoco_warnings
 from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
 from scorpion_mjx.urdf2mjcf.meshes import NATIVE, convert_to_stl, resolve_mesh
 
@@ -135,7 +135,8 @@ def mujoco_import(
     workdir.mkdir(parents=True, exist_ok=True)
     path = workdir / urdf.name
     path.write_bytes(mujoco_urdf_text(urdf, workdir, cfg, compiler, floating_root))
-    return mujoco.MjModel.from_xml_path(str(path))
+    with mujoco_warnings():  # MuJoCo's import warnings (equal limits, ignored mimics): quiet
+        return mujoco.MjModel.from_xml_path(str(path))
 
 
 def default_compiler() -> dict[str, str]:
@@ -257,8 +258,10 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
         return res
     oj, rj = _joints(ours), _joints(ref)
     if sorted(oj) != sorted(rj):
-        bad.append(f"joints differ: only ours {sorted(set(oj) - set(rj))}, only MuJoCo's "
-                   f"{sorted(set(rj) - set(oj))}")
+        bad.append(
+            f"joints differ: only ours {sorted(set(oj) - set(rj))}, only MuJoCo's "
+            f"{sorted(set(rj) - set(oj))}"
+        )
         return res
     if len(_free(ours)) != len(_free(ref)):
         bad.append(f"free joints: ours {len(_free(ours))}, MuJoCo's {len(_free(ref))}")
@@ -269,8 +272,9 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
             bad.append(f"joint '{name}': type {ours.jnt_type[k]} vs {ref.jnt_type[i]}")
             continue
         if bool(ours.jnt_limited[k]) != bool(ref.jnt_limited[i]):
-            bad.append(f"joint '{name}': limited {bool(ours.jnt_limited[k])} vs "
-                       f"{bool(ref.jnt_limited[i])}")
+            bad.append(
+                f"joint '{name}': limited {bool(ours.jnt_limited[k])} vs {bool(ref.jnt_limited[i])}"
+            )
         elif ref.jnt_limited[i]:
             e = float(np.max(np.abs(ours.jnt_range[k] - ref.jnt_range[i])))
             worse("pose", e)
@@ -282,8 +286,10 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
             if abs(a - b) > INERTIA_TOL * max(1.0, abs(b)):
                 bad.append(f"joint '{name}': {attr} {a} vs {b}")
     if _mimics(ours) != _mimics(ref):
-        bad.append(f"mimic equalities differ: ours {sorted(_mimics(ours))}, MuJoCo's "
-                   f"{sorted(_mimics(ref))}")
+        bad.append(
+            f"mimic equalities differ: ours {sorted(_mimics(ours))}, MuJoCo's "
+            f"{sorted(_mimics(ref))}"
+        )
 
     for i in range(1, ref.nbody):
         name = ref.body(i).name
@@ -294,20 +300,23 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
         if e > INERTIA_TOL:
             bad.append(f"body '{name}': mass {ours.body_mass[k]} vs {ref.body_mass[i]}")
             continue
-        if ref.body_mass[i] > 0:
+        Io, Ir = body_inertia(ours, k), body_inertia(ref, i)
+        if ref.body_mass[i] > 0 or np.any(Ir) or np.any(Io):
             e = float(np.max(np.abs(ours.body_ipos[k] - ref.body_ipos[i])))
             worse("pose", e)
             if e > POSE_TOL:
-                bad.append(f"body '{name}': centre of mass {ours.body_ipos[k]} vs "
-                           f"{ref.body_ipos[i]}")
-            Io, Ir = body_inertia(ours, k), body_inertia(ref, i)
+                bad.append(
+                    f"body '{name}': centre of mass {ours.body_ipos[k]} vs {ref.body_ipos[i]}"
+                )
             e = float(np.max(np.abs(Io - Ir))) / max(float(np.max(np.abs(Ir))), 1e-300)
             if np.max(np.abs(Ir)) == 0:
                 e = float(np.max(np.abs(Io)))
             worse("inertia", e)
             if e > INERTIA_TOL:
-                bad.append(f"body '{name}': inertia {np.round(Io, 9).tolist()} vs "
-                           f"{np.round(Ir, 9).tolist()}")
+                bad.append(
+                    f"body '{name}': inertia {np.round(Io, 9).tolist()} vs "
+                    f"{np.round(Ir, 9).tolist()}"
+                )
     if bad:
         return res
 
@@ -327,8 +336,10 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
             )
             worse("pose", e)
             if e > POSE_TOL:
-                bad.append(f"body '{ref.body(i).name}': world pose differs by {e:.3g} at "
-                           f"{'q = 0' if trial == 0 else f'random q #{trial}'}")
+                bad.append(
+                    f"body '{ref.body(i).name}': world pose differs by {e:.3g} at "
+                    f"{'q = 0' if trial == 0 else f'random q #{trial}'}"
+                )
         for name, i in rj.items():
             k = oj[name]
             e = max(
@@ -339,8 +350,8 @@ def compare(ours: mujoco.MjModel, ref: mujoco.MjModel, variant: Variant) -> Agre
             if e > POSE_TOL:
                 bad.append(f"joint '{name}': world axis / anchor differs by {e:.3g}")
         if ref.nv:
-            mujoco.mj_fullM(ours, Mo, do.qM)
-            mujoco.mj_fullM(ref, Mr, dr.qM)
+            mujoco.mj_fullM(ours, do, Mo)
+            mujoco.mj_fullM(ref, dr, Mr)
             e = float(np.max(np.abs(Mo[np.ix_(perm, perm)] - Mr))) / max(
                 float(np.max(np.abs(Mr))), 1e-300
             )
@@ -357,6 +368,7 @@ class FileAgreement:
     """One URDF: does MuJoCo load it, does the converter, and do they agree per variant."""
 
     urdf: Path
+    empty: bool = False  # no <link>: nothing to convert (MuJoCo's import gives an empty model)
     mujoco_error: str | None = None  # MuJoCo's import with its defaults refused the file
     convert_error: str | None = None  # the converter refused it (default settings)
     warnings: list[str] = field(default_factory=list)
@@ -377,10 +389,14 @@ class FileAgreement:
 
     @property
     def passed(self) -> bool:
-        """MuJoCo loads it: we convert and agree. MuJoCo refuses it: we refuse too."""
+        """MuJoCo loads it: the converter converts it and agrees. MuJoCo refuses it: the
+        converter refuses it too (an error naming the element) or converts it (what MuJoCo
+        cannot read). No <link> at all: the converter says so."""
+        if self.empty:
+            return not self.converts
         if self.mujoco_loads:
             return self.converts and self.agrees
-        return not self.converts
+        return True
 
     @property
     def nbody(self) -> int:
@@ -419,29 +435,38 @@ def check_file(
         out.warnings = list(res.report["warnings"])
     except URDFConversionError as e:
         out.convert_error = _one_line(e)
+        out.empty = "the <robot> has no <link>" in out.convert_error
     if out.mujoco_error is not None or out.convert_error is not None:
         return out
     root = res.report["root_link"]
     for v in variants:
-        vcfg = dataclasses.replace(cfg, free_joint=v.floating, fuse_static=v.fuse, root_pos=(0, 0, 0))
         floating_root = root if v.floating and root != "world" else None
         if v.floating and floating_root is None:
             out.skipped[v.label] = "the root link is 'world': the base is fixed"
             continue
         try:
             ref = mujoco_import(
-                urdf, workdir / v.label.replace("/", "_"), cfg, variant_compiler(cfg, v),
+                urdf,
+                workdir / v.label.replace("/", "_"),
+                cfg,
+                variant_compiler(cfg, v),
                 floating_root,
             )
         except ValueError as e:
             out.skipped[v.label] = f"MuJoCo's import refuses it: {_one_line(e)}"
             continue
-        try:
-            ours = convert(urdf, vcfg).compile(scene=False)
-        except URDFConversionError as e:
-            a = Agreement(v)
-            a.mismatches.append(f"the converter refuses this variant: {_one_line(e)}")
-            out.variants.append(a)
-            continue
+        if v.floating and cfg.free_joint and v.fuse == cfg.fuse_static:
+            ours = res.model  # the default conversion (a free root's pose is set, not compared)
+        else:
+            vcfg = dataclasses.replace(
+                cfg, free_joint=v.floating, fuse_static=v.fuse, root_pos=(0.0, 0.0, 0.0)
+            )
+            try:
+                ours = convert(urdf, vcfg).model
+            except URDFConversionError as e:
+                a = Agreement(v)
+                a.mismatches.append(f"the converter refuses this variant: {_one_line(e)}")
+                out.variants.append(a)
+                continue
         out.variants.append(compare(ours, ref, v))
     return out

@@ -2,12 +2,15 @@
 
 Without ``--check`` it writes ``DIR/<model>.xml``, ``DIR/scene.xml`` and ``DIR/meshes/*``.
 With ``--check`` it writes nothing and exits 1 (listing the differences) if the files in DIR
-are not what a fresh conversion gives. Errors print one line to stderr and exit 2.
+are not what a fresh conversion gives. Errors print one line to stderr and exit 2; warnings
+print one line each to stderr; what MJX-JAX / MuJoCo Warp would not simulate is printed after
+the summary. ``--strict``, ``--mesh-dir``, ``--package`` and ``--xacro-arg`` add to the config.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import difflib
 import json
 import sys
@@ -16,6 +19,8 @@ from pathlib import Path
 from scorpion_mjx.urdf2mjcf.config import ConversionConfig, load_config
 from scorpion_mjx.urdf2mjcf.converter import ConversionResult, convert, write_mjcf
 from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
+from scorpion_mjx.urdf2mjcf.mjx_check import ok_line
+from scorpion_mjx.urdf2mjcf.xacro_input import parse_xacro_args
 
 
 def check_files(res: ConversionResult, out_dir: Path) -> list[str]:
@@ -44,6 +49,22 @@ def check_files(res: ConversionResult, out_dir: Path) -> list[str]:
     return problems
 
 
+def _with_cli_options(cfg: ConversionConfig, args: argparse.Namespace) -> ConversionConfig:
+    packages = {}
+    for item in args.package:
+        name, sep, folder = item.partition("=")
+        if not sep or not name or not folder:
+            raise URDFConversionError(f"--package {item!r} is not of the form NAME=DIR")
+        packages[name] = folder
+    return dataclasses.replace(
+        cfg,
+        strict=cfg.strict or args.strict,
+        mesh_search_path=tuple(cfg.mesh_search_path) + tuple(args.mesh_dir),
+        package_dirs={**cfg.package_dirs, **packages},
+        xacro_args={**cfg.xacro_args, **parse_xacro_args(args.xacro_arg)},
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="scorpion-urdf2mjcf",
@@ -56,10 +77,37 @@ def main(argv: list[str] | None = None) -> int:
         "--check", action="store_true", help="exit 1 if DIR differs from a fresh conversion"
     )
     ap.add_argument("--report", action="store_true", help="print the conversion report as JSON")
+    ap.add_argument(
+        "--strict",
+        action="store_true",
+        help="refuse what MuJoCo's URDF import accepts with an interpretation (see warnings)",
+    )
+    ap.add_argument(
+        "--mesh-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="also look for mesh files in DIR (repeatable)",
+    )
+    ap.add_argument(
+        "--package",
+        action="append",
+        default=[],
+        metavar="NAME=DIR",
+        help="folder of package NAME for package:// paths and $(find NAME) (repeatable)",
+    )
+    ap.add_argument(
+        "--xacro-arg",
+        action="append",
+        default=[],
+        metavar="NAME:=VALUE",
+        help="argument of a .xacro input (repeatable)",
+    )
     args = ap.parse_args(argv)
     out = Path(args.out)
     try:
         cfg = load_config(args.config) if args.config else ConversionConfig()
+        cfg = _with_cli_options(cfg, args)
         res = convert(args.urdf, cfg)
     except URDFConversionError as e:
         print(f"scorpion-urdf2mjcf: error: {e}", file=sys.stderr)
@@ -92,6 +140,8 @@ def main(argv: list[str] | None = None) -> int:
         f"wrote {len(paths)} files to {out}: {r['nbody'] - 1} bodies, {r['njnt']} joints, "
         f"{r['nloops']} loops, {r['nactuators']} actuators"
     )
+    for line in r["mjx"] or [ok_line(r["collision_pairs"])]:
+        print(line)
     if args.report:
         print(json.dumps(r, indent=2, sort_keys=True))
     return 0

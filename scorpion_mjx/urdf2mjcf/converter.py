@@ -9,8 +9,10 @@ to validate and report.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,6 +23,8 @@ from scorpion_mjx.urdf2mjcf.actuators import build_actuators
 from scorpion_mjx.urdf2mjcf.config import ConversionConfig
 from scorpion_mjx.urdf2mjcf.errors import Issues, URDFConversionError
 from scorpion_mjx.urdf2mjcf.loops import add_loop_sites, check_and_close, loop_exclusions
+from scorpion_mjx.urdf2mjcf.mjx_check import check as mjx_check
+from scorpion_mjx.urdf2mjcf.mjx_check import collision_pairs
 from scorpion_mjx.urdf2mjcf.model import RobotSpec, build_robot
 from scorpion_mjx.urdf2mjcf.parsing import parse_urdf
 from scorpion_mjx.urdf2mjcf.writer import RobotWriter, header, scene_xml
@@ -39,6 +43,7 @@ class ConversionResult:
     assets: dict[str, bytes]
     report: dict
     config: ConversionConfig = field(repr=False)
+    model: mujoco.MjModel | None = field(default=None, repr=False, compare=False)  # the scene
 
     @property
     def robot_file(self) -> str:
@@ -68,6 +73,18 @@ class ConversionResult:
         )
 
 
+@contextlib.contextmanager
+def mujoco_warnings() -> Iterator[list[str]]:
+    """Collect the warnings MuJoCo's compiler emits (instead of printing them) in a list."""
+    got: list[str] = []
+    prev = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(got.append)
+    try:
+        yield got
+    finally:
+        mujoco.set_mju_user_warning(prev)
+
+
 def _vfs(cfg: ConversionConfig, assets: dict[str, bytes], include: str | None) -> dict:
     vfs = {f"{cfg.mesh_dir}/{k}": v for k, v in assets.items()}
     if include is not None:
@@ -85,35 +102,65 @@ def _compile(
         raise URDFConversionError(f"MuJoCo rejected the converted model: {msg}") from None
 
 
-def _mesh_error(e: URDFConversionError, robot: RobotSpec) -> URDFConversionError:
+def _failing_mesh(e: URDFConversionError, robot: RobotSpec):
+    """The mesh asset a MuJoCo error is about: named as the element, or its file quoted."""
+    hit = re.search(r"Element name '([^']+)'", str(e))
+    for m in robot.meshes.meshes:
+        if hit and m.name == hit.group(1):
+            return m
+    for m in robot.meshes.meshes:
+        if f"/{m.file}'" in str(e) or f"'{m.file}'" in str(e):
+            return m
+    return None
+
+
+def _reason(e: URDFConversionError) -> str:
+    """MuJoCo's message without our prefix, its 'Error: ' and the generated element's name."""
+    reason = str(e).removeprefix("MuJoCo rejected the converted model: ")
+    return re.sub(r"\s*Element name '[^']+', id \d+.*$", "", reason).removeprefix("Error: ")
+
+
+def _mesh_error(e: URDFConversionError, robot: RobotSpec, mesh) -> URDFConversionError:
     """MuJoCo's error about a mesh asset -> the same error naming the URDF element(s) that use
     the mesh file, so that the message points into the URDF, not into the generated MJCF."""
-    hit = re.search(r"Element name '([^']+)'", str(e))
-    mesh = next((m for m in robot.meshes.meshes if hit and m.name == hit.group(1)), None)
-    if mesh is None:
-        return e
     users = robot.meshes.users.get(mesh.name, [])
     where = users[0] if users else f"mesh '{mesh.file}'"
     more = f" (and {len(users) - 1} more)" if len(users) > 1 else ""
-    reason = str(e).removeprefix("MuJoCo rejected the converted model: ")
-    reason = re.sub(r"\s*Element name '[^']+', id \d+.*$", "", reason).removeprefix("Error: ")
-    return URDFConversionError(f"{where}{more}: MuJoCo cannot use mesh '{mesh.file}': {reason}")
+    src = robot.meshes.sources.get(mesh.file)
+    name = src.name if src is not None else mesh.file
+    return URDFConversionError(f"{where}{more}: MuJoCo cannot use mesh '{name}': {_reason(e)}")
 
 
-def _compile_tree(writer: RobotWriter, robot: RobotSpec, cfg, assets) -> mujoco.MjModel:
+def _compile_tree(
+    writer: RobotWriter, robot: RobotSpec, cfg, assets: dict, issues: Issues
+) -> mujoco.MjModel:
     """Compile the tree (root at the origin). Meshes MuJoCo finds too flat for a volume
-    (open or planar visual meshes) are switched to inertia="shell" and the compile retried;
-    any other mesh error is reported against the URDF element that uses the mesh."""
-    by_name = {m.name: m for m in robot.meshes.meshes}
+    (open or planar visual meshes) are switched to inertia="shell", an OBJ MuJoCo's decoder
+    refuses is converted to STL (trimesh), and the compile retried; any other mesh error is
+    reported against the URDF element that uses the mesh."""
+    reencoded: set[str] = set()
     while True:
         try:
             return _compile(writer.robot_xml(root_pos=(0.0, 0.0, 0.0)), cfg, assets)
         except URDFConversionError as e:
-            hit = re.search(r"mesh volume is too small: (\S+)", str(e))
-            mesh = by_name.get(hit.group(1)) if hit else None
-            if mesh is None or mesh.shell:
-                raise _mesh_error(e, robot) from None
-            mesh.shell = True
+            mesh = _failing_mesh(e, robot)
+            if mesh is None:
+                raise
+            if "mesh volume is too small" in str(e) and not mesh.shell:
+                mesh.shell = True
+                continue
+            where = (robot.meshes.users.get(mesh.name) or [f"mesh '{mesh.file}'"])[0]
+            old = mesh.file
+            if old not in reencoded and robot.meshes.reencode(mesh, where):
+                reencoded.add(mesh.file)
+                assets.clear()
+                assets.update(robot.meshes.files)
+                issues.warn(
+                    f"{where}: MuJoCo's OBJ reader refuses '{old}' ({_reason(e)[:120]}); "
+                    "converted to STL"
+                )
+                continue
+            raise _mesh_error(e, robot, mesh) from None
 
 
 def lowest_collision_z(m: mujoco.MjModel, d: mujoco.MjData) -> float | None:
@@ -157,7 +204,8 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     njnt, nq, nv, ngeom, nsite, nmesh, nloops, neq, nexclude, nactuators, total_mass, root_pos,
     free_joint (its name, or None for a fixed base), actuators (name -> type), loops (name ->
     gap at q = 0 in m), skipped_geoms, warnings (every interpretation the converter applied;
-    with ``cfg.strict`` those marked lenient are errors instead).
+    with ``cfg.strict`` those marked lenient are errors instead), mjx (what MJX-JAX or MuJoCo
+    Warp would refuse or run slowly in the scene, :mod:`mjx_check`).
     """
     cfg = cfg or ConversionConfig()
     urdf_path = Path(urdf_path)
@@ -173,9 +221,19 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     actuators = build_actuators(urdf, cfg, robot, issues)
     writer = RobotWriter(cfg, robot)
     assets = dict(robot.meshes.files)
+    with mujoco_warnings() as compiler_warnings:
+        res = _convert(urdf, urdf_path, cfg, robot, actuators, writer, assets, issues)
+    for w in dict.fromkeys(compiler_warnings):
+        issues.warn(f"MuJoCo's compiler: {' '.join(w.split())}")
+    res.report["warnings"] = list(issues.warnings)
+    return res
+
+
+def _convert(urdf, urdf_path, cfg, robot, actuators, writer, assets, issues) -> ConversionResult:
+    """The compile steps of :func:`convert`, from the built robot to the result."""
 
     # 1) the tree alone, root at the origin: forward kinematics at q = 0
-    m0 = _compile_tree(writer, robot, cfg, assets)
+    m0 = _compile_tree(writer, robot, cfg, assets, issues)
     d0 = mujoco.MjData(m0)
     mujoco.mj_kinematics(m0, d0)
     if cfg.root_pos == "auto":
@@ -191,7 +249,7 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     equalities = check_and_close(robot, cfg, m0, d0)
     excludes = loop_exclusions(robot)
 
-    # 2) everything, to get qpos0 for the keyframe; 3) final text, compiled as a check
+    # 2) final text, compiled as a check and for the report
     parts = dict(
         root_pos=root_pos,
         equalities=equalities,
@@ -199,8 +257,11 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
         excludes=excludes,
         actuators=actuators,
     )
-    m1 = _compile(writer.robot_xml(**parts), cfg, assets)
-    keyframe = [float(x) for x in m1.qpos0]
+    # the home keyframe is qpos0: the tree's, with the free root moved to root_pos (equalities
+    # and actuators do not change qpos0, so no compile of them is needed for it)
+    keyframe = [float(x) for x in m0.qpos0]
+    if robot.free_joint is not None:
+        keyframe[0:3] = [float(x) for x in root_pos]
     name = urdf_path.name
     robot_xml = writer.robot_xml(
         **parts, keyframe=keyframe, header_text=header(name, f"robot model '{cfg.model_name}'")
@@ -230,8 +291,10 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
         "loops": gaps,
         "skipped_geoms": list(robot.skipped_geoms),
         "warnings": list(issues.warnings),
+        "mjx": [f.line() for f in mjx_check(m)],
+        "collision_pairs": len(collision_pairs(m)),
     }
-    return ConversionResult(robot_xml, scene, assets, report, cfg)
+    return ConversionResult(robot_xml, scene, assets, report, cfg, m)
 
 
 def write_mjcf(res: ConversionResult, out_dir: str | Path) -> list[Path]:

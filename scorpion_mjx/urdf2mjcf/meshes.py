@@ -8,6 +8,7 @@ file's stem (made safe), with a numeric suffix when two different sources share 
 
 from __future__ import annotations
 
+import functools
 import re
 import struct
 from collections.abc import Sequence
@@ -98,6 +99,7 @@ class MeshLibrary:
     _by_key: dict[tuple[str, tuple[float, ...]], MeshAsset] = field(default_factory=dict)
     _names: set[str] = field(default_factory=set)
     users: dict[str, list[str]] = field(default_factory=dict)  # mesh name -> URDF elements
+    sources: dict[str, Path] = field(default_factory=dict)  # asset file -> source file
 
     def _file_for(self, src: Path, where: str) -> str:
         src = src.resolve()
@@ -122,7 +124,27 @@ class MeshLibrary:
             i += 1
         self.files[fname] = data
         self._by_source[src] = fname
+        self.sources[fname] = src
         return fname
+
+    def reencode(self, asset: MeshAsset, where: str) -> bool:
+        """Replace an OBJ asset's file by trimesh's STL of it (for an OBJ MuJoCo's decoder
+        refuses); False if the asset is not an OBJ copied as it was."""
+        old = asset.file
+        if not old.lower().endswith(".obj") or old not in self.sources:
+            return False
+        data = convert_to_stl(self.sources[old], where)
+        stem, fname, i = Path(old).stem, f"{Path(old).stem}.stl", 1
+        while fname in self.files:
+            fname = f"{stem}_{i}.stl"
+            i += 1
+        del self.files[old]
+        self.files[fname] = data
+        self.sources[fname] = self.sources.pop(old)
+        for m in self.meshes:
+            if m.file == old:
+                m.file = fname
+        return True
 
     def add(self, src: Path, scale, where: str) -> MeshAsset:
         fname = self._file_for(src, where)
@@ -174,8 +196,20 @@ def _is_binary_stl(data: bytes, src: Path, where: str) -> bool:
 
 
 def convert_to_stl(src: Path, where: str) -> bytes:
-    """Read any mesh format trimesh knows and return it as binary STL bytes."""
+    """Read any mesh format trimesh knows and return it as binary STL bytes (cached per file
+    version: reading a DAE is slow, and one robot often uses a file many times)."""
+    st = src.stat()
+    try:
+        return _convert_cached(str(src.resolve()), st.st_mtime_ns, st.st_size)
+    except URDFConversionError as e:
+        raise URDFConversionError(f"{where}: {e}") from None
+
+
+@functools.lru_cache(maxsize=256)
+def _convert_cached(path: str, mtime_ns: int, size: int) -> bytes:
     import trimesh
+
+    src = Path(path)
 
     try:
         mesh = trimesh.load(str(src), force="mesh")
@@ -183,9 +217,9 @@ def convert_to_stl(src: Path, where: str) -> bytes:
         msg = " ".join(str(e).split()) or type(e).__name__
         kind = src.suffix.lstrip(".").upper() or "mesh"
         raise URDFConversionError(
-            f"{where}: cannot read mesh '{src.name}': not a valid {kind} file ({msg[:200]})"
+            f"cannot read mesh '{src.name}': not a valid {kind} file ({msg[:200]})"
         ) from None
     if not isinstance(mesh, trimesh.Trimesh) or mesh.is_empty or len(mesh.faces) == 0:
-        raise URDFConversionError(f"{where}: mesh '{src.name}' has no triangles")
+        raise URDFConversionError(f"mesh '{src.name}' has no triangles")
     data = mesh.export(file_type="stl")
     return bytes(data)

@@ -41,7 +41,7 @@ class JointSpec:
 class GeomSpec:
     name: str
     kind: str  # "visual" or "collision"
-    type: str  # box, cylinder, sphere, mesh
+    type: str  # box, cylinder, capsule, sphere, mesh
     size: tuple[float, ...] | None
     mesh: str | None
     pos: np.ndarray
@@ -175,17 +175,16 @@ def _joint_overrides(cfg: ConversionConfig, name: str) -> dict[str, float]:
     return out
 
 
-def _inertial(
-    urdf: ParsedURDF, link: str, balance: bool, issues: Issues
-) -> InertialSpec | None:
-    """A link's inertial as MuJoCo's URDF import reads it: mass 0 -> none; an all-zero tensor
-    with a mass -> a point mass (MuJoCo's "undefined" inertia, diaginertia 0); any other tensor
-    must have positive eigenvalues and satisfy the triangle inequality (else MuJoCo refuses)."""
+def _inertial(urdf: ParsedURDF, link: str, balance: bool, issues: Issues) -> InertialSpec | None:
+    """A link's inertial as MuJoCo's URDF import reads it: none, or mass 0 and an all-zero
+    tensor -> none; an all-zero tensor with a mass -> a point mass (MuJoCo's "undefined"
+    inertia, diaginertia 0); any other tensor, with or without a mass, is kept and must have
+    positive eigenvalues and satisfy the triangle inequality (else MuJoCo refuses it)."""
     inert = urdf.inertials.get(link)
     mass = inert.mass if inert is not None else 0.0
     if mass < 0:
         raise URDFConversionError(f"link '{link}' has negative mass {mass}")
-    if mass == 0:
+    if inert is None or (mass == 0 and not np.any(inert.inertia)):
         return None
     inertia = inert.inertia
     if not np.any(inertia):
@@ -193,8 +192,9 @@ def _inertial(
             f"link '{link}' has mass {fmt(mass)} but an all-zero <inertia>: a point mass "
             "(diaginertia 0 0 0, as MuJoCo's import)"
         )
-        return InertialSpec(pos=inert.xyz.copy(), mass=float(mass), fullinertia=np.zeros(6),
-                            point=True)
+        return InertialSpec(
+            pos=inert.xyz.copy(), mass=float(mass), fullinertia=np.zeros(6), point=True
+        )
     ev = np.linalg.eigvalsh(inertia)
     if ev[0] < MIN_EIGENVALUE:
         raise URDFConversionError(
@@ -402,7 +402,8 @@ def build_robot(urdf: ParsedURDF, cfg: ConversionConfig, issues: Issues) -> Robo
                 if geo.box is not None:
                     gtype, size = "box", tuple(0.5 * float(s) for s in geo.box.size)
                 elif geo.cylinder is not None:
-                    gtype = "cylinder"
+                    capsule = (link_name, kind, i) in urdf.capsules
+                    gtype = "capsule" if capsule else "cylinder"
                     size = (float(geo.cylinder.radius), 0.5 * float(geo.cylinder.length))
                 elif geo.sphere is not None:
                     gtype, size = "sphere", (float(geo.sphere.radius),)

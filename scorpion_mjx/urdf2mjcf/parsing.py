@@ -25,12 +25,32 @@ JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "plan
 MIMIC_TYPES = ("revolute", "continuous", "prismatic")
 #: Attributes read as numbers: commas in them are separators (PyBullet reads "0.07, 0, 1").
 NUMERIC_ATTRS = (
-    "xyz", "rpy", "size", "scale", "rgba", "radius", "length", "value", "ixx", "ixy", "ixz",
-    "iyy", "iyz", "izz", "lower", "upper", "effort", "velocity", "damping", "friction",
-    "multiplier", "offset",
+    "xyz",
+    "rpy",
+    "size",
+    "scale",
+    "rgba",
+    "radius",
+    "length",
+    "value",
+    "ixx",
+    "ixy",
+    "ixz",
+    "iyy",
+    "iyz",
+    "izz",
+    "lower",
+    "upper",
+    "effort",
+    "velocity",
+    "damping",
+    "friction",
+    "multiplier",
+    "offset",
 )
 LOOP_TYPES = ("revolute", "continuous", "ball", "spherical", "fixed")
-GEOMETRY_TAGS = ("box", "cylinder", "sphere", "mesh")
+#: URDF shapes, plus ``capsule`` (not in the URDF spec; MuJoCo's and PyBullet's readers take it).
+GEOMETRY_TAGS = ("box", "cylinder", "sphere", "capsule", "mesh")
 
 
 @dataclass
@@ -92,6 +112,7 @@ class ParsedURDF:
     child_joints: dict[str, list[yourdfpy.Joint]]  # parent link -> joints in document order
     root: str
     inertials: dict[str, Inertial]  # links without <inertial> are absent
+    capsules: set[tuple[str, str, int]]  # (link, "visual"/"collision", index): a <capsule>
     materials: dict[str, tuple[float, ...]]  # global named materials with a colour
     loops: list[LoopSpec] = field(default_factory=list)
     transmissions: list[TransmissionSpec] = field(default_factory=list)
@@ -157,6 +178,26 @@ def _origin(el, where: str) -> tuple[np.ndarray, np.ndarray]:
     return floats(o, "xyz", 3, w, (0, 0, 0)), floats(o, "rpy", 3, w, (0, 0, 0))
 
 
+#: Children that may appear at most once (MuJoCo's reader refuses a repeated one: "repeated
+#: element"; yourdfpy would silently take the first).
+SINGLE_CHILDREN = {
+    "joint": ("parent", "child", "origin", "axis", "limit", "dynamics", "mimic"),
+    "inertial": ("origin", "mass", "inertia"),
+    "visual": ("origin", "geometry", "material"),
+    "collision": ("origin", "geometry"),
+}
+
+
+def _single_children(el, where: str) -> None:
+    for tag in SINGLE_CHILDREN.get(el.tag, ()):
+        n = len(el.findall(tag))
+        if n > 1:
+            raise URDFConversionError(
+                f"{where} has {n} <{tag}> elements; at most one is allowed (MuJoCo refuses the "
+                "file too)"
+            )
+
+
 def _text(el) -> str:
     return (el.text or "").strip() if el is not None else ""
 
@@ -199,15 +240,14 @@ def _read_xml(path: Path, issues: Issues, data: bytes | None = None) -> etree._E
             raise URDFConversionError(f"cannot parse URDF XML {path}: {e}") from None
         line = data[:end].count(b"\n") + 1
         shown = tail.strip()[:40].decode(errors="replace")
-        issues.lenient(
-            f"{path.name}: content after </robot> (line {line}): {shown!r}", "ignored"
-        )
+        issues.lenient(f"{path.name}: content after </robot> (line {line}): {shown!r}", "ignored")
     if root.tag != "robot":
         raise URDFConversionError(f"{path}: root element is <{root.tag}>, expected <robot>")
     return root
 
 
 def _check_geometry(el, where: str) -> None:
+    _single_children(el, where)
     g = el.find("geometry")
     if g is None or len(g) == 0:
         raise URDFConversionError(f"{where} has no <geometry>")
@@ -215,7 +255,7 @@ def _check_geometry(el, where: str) -> None:
     w = f"{where} <geometry><{shape.tag}>"
     if shape.tag == "box":
         floats(shape, "size", 3, w)
-    elif shape.tag == "cylinder":
+    elif shape.tag in ("cylinder", "capsule"):
         floats(shape, "radius", 1, w)
         floats(shape, "length", 1, w)
     elif shape.tag == "sphere":
@@ -251,6 +291,7 @@ def _read_inertial(link_el, where: str) -> Inertial | None:
     if el is None:
         return None
     w = f"{where} <inertial>"
+    _single_children(el, w)
     xyz, rpy = _origin(el, w)
     mass_el = el.find("mass")
     mass = scalar(mass_el, "value", f"{w} <mass>", 0.0) if mass_el is not None else 0.0
@@ -270,6 +311,7 @@ def _read_inertial(link_el, where: str) -> Inertial | None:
 
 def _check_joint(j, name: str, links: set[str]) -> tuple[str, str]:
     w = f"joint '{name}'"
+    _single_children(j, w)
     jtype = j.get("type")
     if jtype is None:
         raise URDFConversionError(f"{w} is missing the 'type' attribute")
@@ -493,6 +535,7 @@ def parse_urdf(
     # links
     link_names: list[str] = []
     inertials: dict[str, Inertial] = {}
+    capsules: set[tuple[str, str, int]] = set()
     for el in root.findall("link"):
         name = el.get("name")
         if not name:
@@ -507,6 +550,10 @@ def parse_urdf(
         for kind in ("visual", "collision"):
             for i, g in enumerate(el.findall(kind)):
                 _check_geometry(g, f"{w} <{kind}> #{i}")
+                shape = g.find("geometry")[0]
+                if shape.tag == "capsule":  # yourdfpy reads no capsule: give it a cylinder
+                    capsules.add((name, kind, i))
+                    shape.tag = "cylinder"
                 m = g.find("material")
                 if m is not None:
                     _check_material(m, f"{w} <{kind}> #{i} <material>")
@@ -605,6 +652,7 @@ def parse_urdf(
         child_joints=child_joints,
         root=root_link,
         inertials=inertials,
+        capsules=capsules,
         materials=materials,
         loops=loops,
         transmissions=transmissions,
