@@ -279,6 +279,22 @@ def test_ascii_stl_is_converted_to_binary(tmp_path):
     assert res.compile().nmesh == 1
 
 
+def test_obj_mujoco_refuses_is_converted_to_stl(tmp_path):
+    """An OBJ whose face refers to a normal that is not there: MuJoCo's decoder refuses it
+    (without naming the mesh); the converter finds it, converts it with trimesh and warns."""
+    (tmp_path / "t.obj").write_text(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\n"
+        "f 1//1 3//1 2//1\nf 1//1 2//1 4//1\nf 1//1 4//1 3//9\nf 2//1 3//1 4//1\n"
+    )
+    p = tmp_path / "m.urdf"
+    p.write_text(robot(link("a", body=MESH.format(f="t.obj")), link("b"), joint("ab", "a", "b")))
+    res = convert(p)
+    assert sorted(res.assets) == ["t.stl"]
+    hits = [w for w in res.report["warnings"] if "MuJoCo's OBJ reader refuses 't.obj'" in w]
+    assert len(hits) == 1 and hits[0].startswith("link 'a' <collision> #0: ")
+    assert res.compile().nmesh == 1
+
+
 def test_mesh_search_path(tmp_path):
     """A mesh path relative to a search folder (PyBullet's setAdditionalSearchPath, the
     converter's mesh_search_path / --mesh-dir): folder/path, then folder/<file name>."""

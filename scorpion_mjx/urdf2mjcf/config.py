@@ -15,6 +15,7 @@ TOML layout (every key optional; the values shown are the defaults)::
     ground_clearance = 0.0
     keep_visual = true
     balance_inertia = false
+    fuse_static = false
     strict = false             # true: refuse what MuJoCo's importer accepts with a warning
     mesh_search_path = []      # more folders to look for mesh files in (relative: to this file)
 
@@ -437,3 +438,32 @@ def load_config(path: str | Path) -> ConversionConfig:
     except tomllib.TOMLDecodeError as e:
         raise URDFConversionError(f"config file {path}: invalid TOML: {e}") from None
     return config_from_dict(data, base_dir=path.parent)
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, tuple | list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return (
+            "{}"
+            if not v
+            else "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+        )
+    return repr(v)
+
+
+def config_table() -> str:
+    """Every config key as a markdown table (TOML key, default, meaning), from the fields'
+    metadata: the reference table of docs/converter.md (a test keeps the two equal)."""
+    lines = ["| TOML key | default | meaning |", "|---|---|---|"]
+    for f in dataclasses.fields(ConversionConfig):
+        sec, key = f.metadata["section"], f.metadata["key"]
+        name = key if not sec else (f"[{sec}]" if key == "*" else f"{sec}.{key}")
+        default = f.default_factory() if f.default is dataclasses.MISSING else f.default
+        doc = f.metadata["doc"].replace("|", "\\|").replace("<", "&lt;")
+        lines.append(f"| `{name}` | `{_toml_value(default)}` | {doc} |")
+    return "\n".join(lines) + "\n"

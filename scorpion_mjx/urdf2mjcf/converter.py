@@ -27,6 +27,7 @@ from scorpion_mjx.urdf2mjcf.mjx_check import check as mjx_check
 from scorpion_mjx.urdf2mjcf.mjx_check import collision_pairs
 from scorpion_mjx.urdf2mjcf.model import RobotSpec, build_robot
 from scorpion_mjx.urdf2mjcf.parsing import parse_urdf
+from scorpion_mjx.urdf2mjcf.spatial import fmtv
 from scorpion_mjx.urdf2mjcf.writer import RobotWriter, header, scene_xml
 from scorpion_mjx.urdf2mjcf.xacro_input import is_xacro, run_xacro
 
@@ -102,14 +103,29 @@ def _compile(
         raise URDFConversionError(f"MuJoCo rejected the converted model: {msg}") from None
 
 
-def _failing_mesh(e: URDFConversionError, robot: RobotSpec):
-    """The mesh asset a MuJoCo error is about: named as the element, or its file quoted."""
+def _failing_mesh(e: URDFConversionError, robot: RobotSpec, cfg, assets: dict):
+    """The mesh asset a MuJoCo error is about: named as the element, its file quoted, or else
+    the first mesh that fails to compile on its own (MuJoCo's message does not always say)."""
     hit = re.search(r"Element name '([^']+)'", str(e))
     for m in robot.meshes.meshes:
         if hit and m.name == hit.group(1):
             return m
     for m in robot.meshes.meshes:
         if f"/{m.file}'" in str(e) or f"'{m.file}'" in str(e):
+            return m
+    if hit:  # an element that is not a mesh: not a mesh error
+        return None
+    for m in robot.meshes.meshes:
+        scale = "" if m.scale == (1.0, 1.0, 1.0) else f' scale="{fmtv(m.scale)}"'
+        shell = ' inertia="shell"' if m.shell else ""
+        xml = (
+            f'<mujoco><compiler meshdir="{cfg.mesh_dir}"/><asset><mesh name="m" '
+            f'file="{m.file}"{scale}{shell}/></asset><worldbody><geom type="mesh" mesh="m"/>'
+            "</worldbody></mujoco>"
+        )
+        try:
+            _compile(xml, cfg, assets)
+        except URDFConversionError:
             return m
     return None
 
@@ -143,7 +159,7 @@ def _compile_tree(
         try:
             return _compile(writer.robot_xml(root_pos=(0.0, 0.0, 0.0)), cfg, assets)
         except URDFConversionError as e:
-            mesh = _failing_mesh(e, robot)
+            mesh = _failing_mesh(e, robot, cfg, assets)
             if mesh is None:
                 raise
             if "mesh volume is too small" in str(e) and not mesh.shell:

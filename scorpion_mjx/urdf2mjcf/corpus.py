@@ -11,7 +11,8 @@ Usage::
 
     python -m scorpion_mjx.urdf2mjcf.corpus                 # every file of every source
     python -m scorpion_mjx.urdf2mjcf.corpus --ci            # the CI subset
-    python -m scorpion_mjx.urdf2mjcf.corpus --markdown      # the table of docs/converter.md
+    python -m scorpion_mjx.urdf2mjcf.corpus --markdown      # print the table of the docs
+    python -m scorpion_mjx.urdf2mjcf.corpus --write-doc docs/converter.md   # ... into the page
     python -m scorpion_mjx.urdf2mjcf.corpus --source pybullet_data --jobs 2
 
 Sources: ``pybullet_data`` (``pip install pybullet``), ``example-robot-data`` and
@@ -303,6 +304,33 @@ def markdown(rows: list[Row], skipped: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+BEGIN = "<!-- corpus table: python -m scorpion_mjx.urdf2mjcf.corpus --write-doc -->"
+END = "<!-- end of corpus table -->"
+
+
+def write_doc(path: Path, table: str, ci: bool) -> None:
+    """Put ``table`` between the BEGIN and END lines of ``path``, with the date and the
+    versions it was measured with."""
+    text = path.read_text()
+    if BEGIN not in text or END not in text:
+        raise SystemExit(f"{path}: no {BEGIN!r} ... {END!r} lines to write the table between")
+    versions = ", ".join(f"{d} {_version(d)}" for d in ("mujoco", *SOURCES))
+    stamp = (
+        f"*Measured {time.strftime('%Y-%m-%d')} with {versions}{' (CI subset)' if ci else ''}.*\n\n"
+    )
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    path.write_text(f"{head}{BEGIN}\n{stamp}{table}{END}{tail}")
+
+
+def _version(dist: str) -> str:
+    name = {"pybullet_data": "pybullet"}.get(dist, dist)
+    try:
+        return importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:
+        return "(not installed)"
+
+
 def failures(rows: list[Row]) -> list[str]:
     """One line per mismatch of each row that does not pass."""
     out = []
@@ -335,6 +363,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ci", action="store_true", help="only the CI subset")
     ap.add_argument("--markdown", action="store_true", help="print the docs table")
     ap.add_argument("--json", help="write every row's details to this file")
+    ap.add_argument(
+        "--write-doc",
+        metavar="MD",
+        help=f"replace the table between the {BEGIN!r} and {END!r} lines of this markdown file",
+    )
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
     ap.add_argument("--progress", action="store_true", help="one line per file on stderr")
     args = ap.parse_args(argv)
@@ -364,8 +397,11 @@ def main(argv: list[str] | None = None) -> int:
                 indent=1,
             )
         )
+    table = markdown(rows, skipped)
+    if args.write_doc:
+        write_doc(Path(args.write_doc), table, args.ci)
     if args.markdown:
-        print(markdown(rows, skipped), end="")
+        print(table, end="")
     else:
         s = summary(rows)
         print(json.dumps(s, indent=1))
