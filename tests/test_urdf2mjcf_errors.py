@@ -15,7 +15,7 @@ from scorpion_mjx.urdf2mjcf import (
     convert,
     load_config,
 )
-from scorpion_mjx.urdf2mjcf.config import config_from_dict
+from scorpion_mjx.urdf2mjcf.config import config_from_dict, config_table
 
 INERTIAL = """<inertial><mass value="{m}"/>
       <inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial>"""
@@ -514,6 +514,14 @@ floor_size = [2, 2, 0.1]
 def test_config_fields_are_documented():
     for f in dataclasses.fields(ConversionConfig):
         assert f.metadata.get("doc"), f.name
+
+
+def test_docs_config_table_is_current():
+    """docs/converter.md's key table is config_table()'s output (regenerate it from there)."""
+    doc = (Path(__file__).parents[1] / "docs" / "converter.md").read_text()
+    begin = "<!-- config table: scorpion_mjx.urdf2mjcf.config.config_table() -->\n"
+    table = doc.split(begin, 1)[1].split("<!-- end of config table -->", 1)[0]
+    assert table == config_table()
 
 
 def test_xml_version_zero_declaration_is_tolerated(tmp_path):

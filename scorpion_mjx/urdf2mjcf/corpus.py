@@ -105,9 +105,11 @@ SOURCES = {
     )
 }
 
-#: A representative subset for CI (2 cores): every kind of robot and every interpretation the
-#: converter applies (massless bases, zero-inertia links, transmissions, mimics, trailing
-#: content, lower > upper, spherical joints), a few seconds each.
+#: A representative subset for CI (2 cores): arms, legged robots, a humanoid, grippers, a car,
+#: objects; the interpretations the converter applies (massless bases, transmissions it skips,
+#: mimics, content after </robot>, lower > upper, capsules, an OBJ MuJoCo refuses, commas in
+#: numbers) and files MuJoCo refuses (bad inertias, a repeated <axis>, a bad number): about
+#: 20 s on the 2-core VM with all three packages installed.
 CI_SUBSET = {
     "pybullet_data": (
         "r2d2.urdf",
@@ -125,6 +127,9 @@ CI_SUBSET = {
         "random_urdfs/000/000.urdf",
         "tray/traybox.urdf",
         "laikago/laikago.urdf",
+        "table_square/table_square.urdf",
+        "bicycle/bike.urdf",
+        "quadruped/spirit40newer.urdf",
     ),
     "gym-ignition-models": ("pendulum/pendulum.urdf", "panda/panda.urdf"),
     "example-robot-data": (
