@@ -217,8 +217,12 @@ def test_mimic_becomes_joint_equality(tmp_path):
 def test_mimic_defaults_and_unknown_target(tmp_path):
     m = convert_text(tmp_path, robot(mimic='<mimic joint="j_pos"/>')).compile()
     np.testing.assert_allclose(m.eq_data[0][:2], [0, 1])
+    # an unknown target: ignored with a warning, as MuJoCo's import does; strict refuses it
+    res = convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'))
+    assert res.compile().neq == 0
+    assert any("<mimic> refers to unknown joint 'ghost'" in w for w in res.report["warnings"])
     with pytest.raises(URDFConversionError, match=r"joint 'j_mim' <mimic> refers to unknown joint"):
-        convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'))
+        convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'), strict=True)
 
 
 def test_joint_defaults_dynamics_and_overrides(tmp_path):

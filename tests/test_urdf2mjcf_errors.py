@@ -143,10 +143,6 @@ CASES = {
         ),
         r"link 'a' <visual> #0: unsupported geometry <cone>",
     ),
-    "mimic_unknown_joint": (
-        robot(link("a"), link("b"), joint("ab", "a", "b", extra='<mimic joint="zz"/>')),
-        r"joint 'ab' <mimic> refers to unknown joint 'zz'",
-    ),
     # -- what MuJoCo's import refuses, refused by the converter naming the element ----------
     "two_inertials": (
         robot(
@@ -369,6 +365,11 @@ LENIENT = {
         robot(link("a", mass=0), link("b"), joint("ab", "a", "b")),
         r"link 'a' is the floating root \(free_joint = true\) but has mass 0",
         lambda m: m.njnt == 1 and m.jnt_type[0] == 3,  # fixed base: only the hinge
+    ),
+    "mimic_unknown_joint": (
+        robot(link("a"), link("b"), joint("ab", "a", "b", extra='<mimic joint="zz"/>')),
+        r"joint 'ab' <mimic> refers to unknown joint 'zz'",
+        lambda m: m.neq == 0,
     ),
     "nameless_material": (
         robot(*VALID, '  <material><color rgba="1 0 0 1"/></material>\n'),

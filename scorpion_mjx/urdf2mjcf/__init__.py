@@ -2,7 +2,10 @@
 
 A general tool: any tree URDF, plus top-level ``<loop_joint>`` elements (the Drake / Isaac Sim
 convention) that close kinematic loops, ``<transmission>`` elements (ROS 1 format) that become
-MuJoCo actuators and ``<mimic>`` tags that become joint equalities.
+MuJoCo actuators, ``<mimic>`` tags that become joint equalities, and xacro input. For every URDF
+MuJoCo's own importer loads, the result agrees with it (:mod:`agreement`, checked on published
+robots by :mod:`corpus`); what MuJoCo's importer accepts only with an interpretation is a
+warning, or an error with ``strict``. User guide: docs/converter.md.
 
 Usage::
 

@@ -152,8 +152,8 @@ class ConversionConfig:
         "",
         "strict",
         "Refuse input that MuJoCo's URDF import accepts with an interpretation (lower > upper, "
-        "transmissions that map to no actuator, a mimic on a fixed joint, a massless floating "
-        "root, trailing content after </robot>); False: apply it and warn.",
+        "transmissions that map to no actuator, a mimic on a fixed or unknown joint, a "
+        "massless floating root, trailing content after </robot>); False: apply it and warn.",
     )
     xacro_args: dict = _f(
         dict, "xacro_args", "*", "xacro argument name -> value for a .xacro input.", factory=True

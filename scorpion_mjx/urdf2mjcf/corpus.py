@@ -193,7 +193,7 @@ def _short(msg: str | None, n: int = 70) -> str:
     if msg is None:
         return ""
     msg = re.sub(r"^(XML )?Error: ", "", msg)
-    msg = re.sub(r"/\S*/", "", msg)  # folders of this machine
+    msg = re.sub(r"(?<=['\s(])/[^'\s]*/", "", msg)  # absolute folders (of this machine)
     msg = msg.replace("|", "/")
     return msg if len(msg) <= n else msg[: n - 1] + "…"
 

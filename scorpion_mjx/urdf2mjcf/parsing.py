@@ -601,7 +601,10 @@ def parse_urdf(
         if not target:
             raise URDFConversionError(f"{w} is missing the 'joint' attribute")
         if target not in joint_set:
-            raise URDFConversionError(f"{w} refers to unknown joint '{target}'")
+            issues.lenient(
+                f"{w} refers to unknown joint '{target}'", "mimic ignored (as MuJoCo's import does)"
+            )
+            continue
         if target == name:
             raise URDFConversionError(f"{w} refers to itself")
         bad = [(j, joint_type[j]) for j in (name, target) if joint_type[j] not in MIMIC_TYPES]
