@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import mujoco
@@ -164,11 +165,35 @@ def test_interface_on_the_actuator_element_is_accepted(tmp_path):
             None,
             r"transmission 't' has no <hardwareInterface>",
         ),
+        (
+            '  <transmission name="t"><joint name="j_vel"><hardwareInterface>velocity'
+            '</hardwareInterface></joint><joint name="j_pos"/><actuator name="x"/>'
+            "</transmission>\n",
+            None,
+            r"transmission 't' has 2 <joint> elements; only single-joint",
+        ),
+        (
+            trans("t", "j_vel", "hardware_interface/JointStateInterface"),
+            None,
+            r"transmission 't' has unknown hardware interface .*JointStateInterface",
+        ),
+        (
+            trans("t", "j_vel", "velocity", reduction="${reduction}"),
+            None,
+            r"transmission 't' <mechanicalReduction> '\$\{reduction\}' is not a number",
+        ),
     ],
 )
-def test_transmission_errors(tmp_path, tx, extra, match):
+def test_unmappable_transmission_is_skipped_with_a_warning(tmp_path, tx, extra, match):
+    """MuJoCo's import ignores transmissions; the converter maps those it can and, by default,
+    skips each other one with a warning naming it. Strict mode refuses the file instead."""
+    res = convert_text(tmp_path, robot(tx, joint_extra=extra))
+    hits = [w for w in res.report["warnings"] if re.search(match, w)]
+    assert len(hits) == 1 and hits[0].endswith("skipped: no actuator for it"), res.report
+    assert len(res.report["actuators"]) == tx.count("<transmission") - 1
+    res.compile()
     with pytest.raises(URDFConversionError, match=match):
-        convert_text(tmp_path, robot(tx, joint_extra=extra))
+        convert_text(tmp_path, robot(tx, joint_extra=extra), strict=True)
 
 
 def test_mimic_becomes_joint_equality(tmp_path):
@@ -192,8 +217,12 @@ def test_mimic_becomes_joint_equality(tmp_path):
 def test_mimic_defaults_and_unknown_target(tmp_path):
     m = convert_text(tmp_path, robot(mimic='<mimic joint="j_pos"/>')).compile()
     np.testing.assert_allclose(m.eq_data[0][:2], [0, 1])
+    # an unknown target: ignored with a warning, as MuJoCo's import does; strict refuses it
+    res = convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'))
+    assert res.compile().neq == 0
+    assert any("<mimic> refers to unknown joint 'ghost'" in w for w in res.report["warnings"])
     with pytest.raises(URDFConversionError, match=r"joint 'j_mim' <mimic> refers to unknown joint"):
-        convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'))
+        convert_text(tmp_path, robot(mimic='<mimic joint="ghost"/>'), strict=True)
 
 
 def test_joint_defaults_dynamics_and_overrides(tmp_path):
