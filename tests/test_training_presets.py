@@ -65,6 +65,9 @@ def test_invalid_layouts_are_explained():
         get_preset("smoke").replace(backend="bullet").validate()
     with pytest.raises(ValueError, match="num_evals"):
         get_preset("smoke").replace(num_evals=1).validate()
+    with pytest.raises(ValueError, match="progress_every_s=0 must be > 0"):
+        get_preset("smoke").replace(progress_every_s=0).validate()
+    get_preset("smoke").replace(progress_every_s=None).validate()  # None: lines at evals only
 
 
 def test_cli_help_lists_every_option():

@@ -45,6 +45,8 @@ POINTMASS = [
     "32",
     "--seed",
     "0",
+    "--progress-every-s",  # lines between evals (CPU), often enough to see in a short run
+    "0.1",
 ]
 TOTAL = 102_400
 PER_EVAL = 20_480
@@ -163,6 +165,16 @@ def test_progress_lines(crashed_then_resumed):
     line = next(ln for ln in log.splitlines() if ln.startswith("[eval 2/6]"))
     for part in ("env steps/s", "return", "distance final", "cm, mean", "ETA"):
         assert part in line, line
+    # between evals: lines from the training env's host callback, none during the first eval
+    lines = log.splitlines()
+    first_eval = next(i for i, ln in enumerate(lines) if ln.startswith("[eval 1/6]"))
+    live = [(i, ln) for i, ln in enumerate(lines) if ln.startswith("  training: step ")]
+    assert live and live[0][0] > first_eval, log
+    steps = [int(ln.split()[2].split("/")[0].replace(",", "")) for _, ln in live]
+    assert all(0 < s <= 2 * PER_EVAL for s in steps), steps  # the log stops at eval 3
+    assert steps == sorted(steps), steps
+    for _, ln in live:
+        assert "env steps/s | next eval in " in ln and "| ETA " in ln, ln
     print(
         f"\nfirst run (to kill) {crashed_then_resumed['first_s']:.1f}s, "
         f"resume {crashed_then_resumed['resume_s']:.1f}s"

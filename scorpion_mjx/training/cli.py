@@ -62,6 +62,8 @@ HELP = {
     "name": "run name (default: the preset's); the run dir is RUNS_ROOT/NAME-TIMESTAMP",
     "max_wall_s": "wall-clock budget in seconds, compile included: end at the last eval that "
     "fits it, then export and evaluate as usual ('none' = no limit)",
+    "progress_every_s": "seconds between progress lines inside an eval interval (env steps/s, "
+    "ETA), when JAX runs on the CPU ('none' = lines at evals only)",
     "evaluate": "run scorpion_mjx.evaluation on the exported policy at the end (if present)",
 }
 _SKIP = {"preset"}

@@ -124,6 +124,10 @@ class TrainConfig:
     #: as if finished (export, evaluation), when one more eval interval would overrun it.
     #: For fixed-time comparisons and for machines that are taken back after a time limit.
     max_wall_s: float | None = None
+    #: Seconds between progress lines inside an eval interval (env steps, env steps/s, ETA);
+    #: None = lines at evals only. Where JAX runs on the CPU only (training/live_progress.py):
+    #: the count comes from a host callback per env step, which would stall an accelerator.
+    progress_every_s: float | None = 15.0
     #: Run scorpion_mjx.evaluation.run_evaluation on the exported policy at the end (if the
     #: module exists).
     evaluate: bool = True
@@ -172,6 +176,8 @@ class TrainConfig:
         ):
             if getattr(self, name) <= 0:
                 errs.append(f"{name}={getattr(self, name)} must be positive")
+        if self.progress_every_s is not None and not self.progress_every_s > 0:
+            errs.append(f"progress_every_s={self.progress_every_s} must be > 0 (or None: off)")
         if self.num_evals < 2:
             errs.append(
                 f"num_evals={self.num_evals}; need >= 2 (one before training, one or "

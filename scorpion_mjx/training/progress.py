@@ -106,7 +106,8 @@ class CompileTimer:
             pass
 
 
-def _fmt_duration(s: float) -> str:
+def format_duration(s: float) -> str:
+    """``"1h02m"``, ``"4m05s"``, ``"12s"``; ``"?"`` for an unknown time."""
     if not math.isfinite(s) or s < 0:
         return "?"
     s = int(round(s))
@@ -267,7 +268,7 @@ class ProgressLogger:
         if row["invalid_episodes"]:
             parts.append(f"invalid {row['invalid_episodes']:.2f}/episode")
         if not first:
-            parts.append(f"ETA {_fmt_duration(self.eta_s(step))}")
+            parts.append(f"ETA {format_duration(self.eta_s(step))}")
         self.print(" | ".join(parts))
 
     def estimate_s(self, env_steps: float, evals: float) -> float:

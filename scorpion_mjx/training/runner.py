@@ -90,11 +90,13 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
     return make_env(backend=cfg.backend, task=task, config=env_cfg, model_path=cfg.model_path)
 
 
-def _training_wrap_fn():
+def _training_wrap_fn(on_env_steps: Any = None):
     """Brax ``wrap_env_fn``: a ``final_distance_cm`` metric, and restarts from fresh random starts.
 
     The metric is the distance at an episode's last step (time limit or termination) and 0
-    before it, so the evaluator's per-episode sum is the final distance.
+    before it, so the evaluator's per-episode sum is the final distance. ``on_env_steps(n)``,
+    if given, is called on the host after every batched step of ``n`` envs (one
+    ``jax.debug.callback`` without operands: ``live_progress.LiveProgress.add``).
     """
     import jax
     import jax.numpy as jnp
@@ -181,6 +183,8 @@ def _training_wrap_fn():
             if "target_cm" in info:
                 info["target_cm"] = where_done(fresh.info["target_cm"], info["target_cm"])
             obs = where_done(fresh.obs, state.obs)
+            if on_env_steps is not None:
+                jax.debug.callback(functools.partial(on_env_steps, int(state.done.shape[0])))
             return state.replace(pipeline_state=pipeline_state, obs=obs, info=info)
 
     def wrap(env, episode_length=1000, action_repeat=1, randomization_fn=None):
@@ -319,6 +323,7 @@ def run_training(
         resolve_checkpoint,
         save_checkpoint,
     )
+    from scorpion_mjx.training.live_progress import LiveProgress
     from scorpion_mjx.training.progress import CompileTimer, ProgressLogger, plot_learning_curve
 
     brax_compat.apply()
@@ -443,11 +448,22 @@ def run_training(
         stream=stream,
     )
     last_saved = {"step": offset}
+    live = None
+    if cfg.progress_every_s and proc_id == 0 and jax.default_backend() == "cpu":
+        # Lines between evals (see live_progress): CPU only, where the callback is cheap.
+        live = LiveProgress(
+            total_target,
+            every_s=cfg.progress_every_s,
+            emit=log,
+            eval_estimate_s=lambda k: k * logger.eval_s / max(logger.calls, 1),
+        )
 
     def policy_params_fn(step, make_policy, params):
         del make_policy
         if step <= 0:
             return
+        if live is not None:
+            live.end_interval()
         logger.mark_epoch_end()
         gstep = offset + int(step)
         save_checkpoint(ckpt_root, gstep, params, network_config, ckpt_meta)
@@ -465,6 +481,9 @@ def run_training(
                     f"wall budget: {used:.0f}s used, another interval takes ~{next_s:.0f}s, "
                     f"budget {cfg.max_wall_s:.0f}s"
                 )
+        if live is not None:
+            gstep = offset + int(step)
+            live.start_interval(gstep, min(gstep + per_eval, total_target))
 
     result_params, stopped = None, False
     if intervals_left == 0:
@@ -496,7 +515,7 @@ def run_training(
             num_eval_envs=cfg.num_eval_envs,
             deterministic_eval=cfg.deterministic_eval,
             max_devices_per_host=cfg.max_devices,
-            wrap_env_fn=_training_wrap_fn(),
+            wrap_env_fn=_training_wrap_fn(live.add if live is not None else None),
             progress_fn=progress_fn,
             policy_params_fn=policy_params_fn,
             restore_params=restore_params,
