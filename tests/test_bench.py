@@ -296,6 +296,22 @@ def test_report_check_flags_bad_records(tmp_path, capsys):
     assert report.main([str(good), "--check"]) == 0
 
 
+def test_validation_follows_the_one_record_schema():
+    """``report`` checks exactly the fields the engines write (``common.RECORD_TYPES``)."""
+    rec = common.base_record("mujoco", "C MuJoCo rollout, 1 thread", 4, substeps=15)
+    assert set(common.REQUIRED_FIELDS) <= set(rec)
+    rec.update(physics_steps_per_s=1.0, env_steps_per_s=1.0, control_steps=2, nan_count=0)
+    assert report.validate_record(rec) == []
+    for key in common.REQUIRED_FIELDS:
+        assert f"missing {key!r}" in report.validate_record(
+            {k: v for k, v in rec.items() if k != key}
+        )
+    assert report.validate_record({**rec, "platform": 3}) == ["'platform' should be str, got int"]
+    assert report.validate_record({**rec, "compile_s": "fast"}) == [
+        "'compile_s' should be a number or null"
+    ]
+
+
 def test_committed_results_are_valid():
     import glob
 

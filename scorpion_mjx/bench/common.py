@@ -24,25 +24,37 @@ import numpy as np
 ACTION_PERIOD = 64
 #: Distinct per-env action sequences (env i uses sequence i % ACTION_ENVS).
 ACTION_ENVS = 256
-#: Fields every record has (the JSON schema's required keys).
-REQUIRED_FIELDS = (
-    "engine",
-    "label",
-    "status",
-    "device",
-    "platform",
-    "num_envs",
+#: Fields every record has and their types (the JSON schema's required keys, one copy: the
+#: engines write them, ``report.validate_record`` checks them).
+RECORD_TYPES: dict[str, type] = {
+    "engine": str,
+    "label": str,
+    "status": str,
+    "device": str,
+    "platform": str,
+    "num_envs": int,
+    "physics_steps_per_s": float,
+    "env_steps_per_s": float,
+    "compile_s": float,
+    "timestamp": str,
+    "host": str,
+    "versions": dict,
+    "nan_count": int,
+    "peak_mem_bytes": int,
+    "substeps": int,
+    "control_steps": int,
+}
+#: The numeric fields, null where a case measured nothing (skipped, failed).
+NULLABLE_FIELDS: tuple[str, ...] = (
     "physics_steps_per_s",
     "env_steps_per_s",
     "compile_s",
-    "timestamp",
-    "host",
-    "versions",
     "nan_count",
     "peak_mem_bytes",
     "substeps",
     "control_steps",
 )
+REQUIRED_FIELDS: tuple[str, ...] = tuple(RECORD_TYPES)
 
 
 def log(msg: str) -> None:

@@ -18,6 +18,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from scorpion_mjx.bench.common import NULLABLE_FIELDS, RECORD_TYPES
 from scorpion_mjx.figures import save_figure
 from scorpion_mjx.paths import REPO_ROOT
 
@@ -27,25 +28,6 @@ RESULTS_GLOB = str(REPO_ROOT / "docs" / "benchmarks" / "*.json")
 #: Stage profiles (``python -m scorpion_mjx.bench.stages --out ...``), one JSON record a file.
 STAGES_GLOB = str(REPO_ROOT / "docs" / "benchmarks" / "stages" / "*.json")
 
-REQUIRED = {
-    "engine": str,
-    "label": str,
-    "status": str,
-    "device": str,
-    "num_envs": int,
-    "timestamp": str,
-    "host": str,
-    "versions": dict,
-}
-NUMERIC_OR_NONE = (
-    "physics_steps_per_s",
-    "env_steps_per_s",
-    "compile_s",
-    "nan_count",
-    "peak_mem_bytes",
-    "substeps",
-    "control_steps",
-)
 STATUSES = ("ok", "oom", "error", "timeout", "skipped")
 
 
@@ -70,16 +52,14 @@ def load(paths: Iterable[str | os.PathLike]) -> list[dict[str, Any]]:
 def validate_record(rec: dict[str, Any]) -> list[str]:
     """Problems with one record (empty if it matches the schema)."""
     errs = []
-    for key, typ in REQUIRED.items():
+    for key, typ in RECORD_TYPES.items():
         if key not in rec:
             errs.append(f"missing {key!r}")
+        elif key in NULLABLE_FIELDS:
+            if rec[key] is not None and not isinstance(rec[key], int | float):
+                errs.append(f"{key!r} should be a number or null")
         elif not isinstance(rec[key], typ):
             errs.append(f"{key!r} should be {typ.__name__}, got {type(rec[key]).__name__}")
-    for key in NUMERIC_OR_NONE:
-        if key not in rec:
-            errs.append(f"missing {key!r}")
-        elif rec[key] is not None and not isinstance(rec[key], int | float):
-            errs.append(f"{key!r} should be a number or null")
     if rec.get("status") not in STATUSES:
         errs.append(f"status {rec.get('status')!r} not in {STATUSES}")
     if rec.get("status") == "ok":
