@@ -39,16 +39,24 @@ ENV_ID = "scorpion_mjx/ScorpionNav-v0"
 POSITION_BOUND = 10.0
 
 
+#: What follows (position x, position y, roll, pitch) in each observation kind of
+#: ``task.observation``: the yaw's own entries, with their bounds.
+_YAW_ENTRIES = {
+    "paper": [math.pi],
+    "sincos_yaw": [1.0, 1.0],
+    "body_frame": [1.0, 1.0],
+    "heading_frame": [],
+}
+
+
 def _observation_bounds(cfg: task.TaskConfig) -> tuple[np.ndarray, np.ndarray]:
     """Bounds of each observation entry. Positions get +-10 (10 m from the target at the
     default scale): an episode starts <= 1.42 m away and cannot walk 8 m in 50 s. Angles and
     sin/cos have their natural ranges."""
-    inf = POSITION_BOUND
-    if cfg.observation == "paper":
-        high = np.array([inf, inf, math.pi, math.pi / 2, math.pi])
-    else:
-        high = np.array([inf, inf, math.pi, math.pi / 2, 1.0, 1.0])
-    high = high.astype(np.float32)  # float32 observations (SB3, CleanRL)
+    p = POSITION_BOUND
+    high = np.array([p, p, math.pi, math.pi / 2, *_YAW_ENTRIES[cfg.observation]], np.float32)
+    if high.shape != (cfg.observation_size,):  # a new kind in task.py needs its bounds here
+        raise ValueError(f"no observation bounds for TaskConfig.observation={cfg.observation!r}")
     return -high, high
 
 

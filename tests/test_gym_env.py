@@ -49,6 +49,18 @@ def test_check_env_passes():
     env.close()
 
 
+@pytest.mark.parametrize("kind", task.OBSERVATION_KINDS)
+def test_every_observation_kind_passes_check_env(kind):
+    from gymnasium.utils.env_checker import check_env
+
+    env = make(task_config={"observation": kind})
+    assert env.observation_space.shape == (task.TaskConfig(observation=kind).observation_size,)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
 def test_seeding_and_truncation():
     env = make()
     o1, i1 = env.reset(seed=5)
