@@ -1,6 +1,6 @@
 """Keep MJX quiet about the optional NVIDIA Warp when it is not installed.
 
-mujoco-mjx (3.3 to 4.1) runs ``print('Failed to import warp:', e)`` and
+mujoco-mjx 4.1 runs ``print('Failed to import warp:', e)`` and
 ``print('Failed to import mujoco_warp:', e)`` when ``mujoco.mjx.warp`` is imported (by the
 first ``from mujoco import mjx``) and ``warp-lang`` is absent. That is not an error: MuJoCo Warp
 is the optional ``[warp]`` extra, and every feature that needs it says so when asked for.
