@@ -15,4 +15,6 @@ mkdir "$tmp/tree" && (cd "$tmp/tree" && unzip -q ../warp.whl && tar -cf - . | xz
 mkdir -p .gpuwA .gpuwB
 head -c 44400000 "$tmp/tree.tar.xz" > .gpuwA/part
 tail -c +44400001 "$tmp/tree.tar.xz" > .gpuwB/part
+# call 1 carries the tree too (~4 MB): three small wheels go with the second part instead
+mv .gpuwheelsmin/trimesh-*.whl .gpuwheelsmin/simplejson-*.whl .gpuwheelsmin/tensorboardx-*.whl .gpuwB/
 ls -la .gpuwA/part .gpuwB/part; du -sh .gpuwheelsmin; rm -rf "$tmp"

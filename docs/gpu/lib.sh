@@ -15,7 +15,9 @@ SP=$(python -c 'import site; print(site.getsitepackages()[0])')
 python -c 'import warp' 2>/dev/null || {
   [ -f runs/warp.part ] && [ -f .gpuwB/part ] && cat runs/warp.part .gpuwB/part | xz -d | tar -xf - -C "$SP" \
     && log "warp extracted into $SP"; }
-if ! python -c 'import warp, mujoco.mjx, brax, yourdfpy' 2>>"$R/chain.log"; then
+# the few wheels that did not fit call 1 travel with the second part
+python -c 'import trimesh, tensorboardX' 2>/dev/null || python -m pip install --no-deps -q .gpuwB/*.whl
+if ! python -c 'import warp, mujoco.mjx, brax, yourdfpy, trimesh' 2>>"$R/chain.log"; then
   log "warp/mjx/brax missing: a fresh machine? run call 1 (docs/gpu/README.md) first"; pack; exit 3
 fi
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
