@@ -163,6 +163,7 @@ class MjxPhysics:
         self.fusion = int(fusion)
         self.unroll = min(int(unroll), self.substeps // self.fusion)
         self.impl = impl
+        self.warp_worlds = int(worlds)
         self.warp_sizes: dict[str, int] | None = None
         if impl == "warp":
             mj_model = warp_ready_model(mj_model)

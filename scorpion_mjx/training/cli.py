@@ -299,6 +299,10 @@ def _export(src: str, out: str | None, fmt: str) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    from scorpion_mjx.training.xla_flags import apply_training_defaults
+
+    # before anything starts JAX's backend (choosing the default preset does)
+    os.environ["SCORPION_MJX_XLA_NOTE"] = apply_training_defaults()
     if args.export:
         return _export(args.export, args.out, args.format or "npz")
     if args.format is not None:

@@ -85,7 +85,7 @@ class CriterionSpec:
 
 def default_workers() -> int:
     """Half the usable cores (at most 8; the rest keep feeding the accelerator), at least 1."""
-    from scorpion_mjx.evaluation.protocols import usable_cores
+    from scorpion_mjx.evaluation.mujoco_engine import usable_cores
 
     return max(1, min(8, usable_cores() // 2))
 

@@ -457,6 +457,13 @@ def run_training(
     # --- env and networks ------------------------------------------------------------------
     if env is None:
         env = make_training_env(cfg, task)
+    if os.environ.get("SCORPION_MJX_XLA_NOTE") and jax.default_backend() == "gpu":
+        log(os.environ["SCORPION_MJX_XLA_NOTE"])
+    from scorpion_mjx.envs import warp_warmup
+
+    warmup = warp_warmup.start(getattr(getattr(env, "unwrapped", env), "physics", None), log)
+    if warmup is not None:
+        log("MuJoCo Warp: building its CUDA modules in a background thread while JAX compiles")
     obs_size = env.observation_size
     if obs_size != task.observation_size:
         raise ValueError(f"env observation size {obs_size} != task's {task.observation_size}")
@@ -634,6 +641,8 @@ def run_training(
             log(compile_log.describe())
             compile_log.write(run_dir / "compile_log.json")
 
+    if warmup is not None:
+        log(warmup.describe())
     if watcher is not None:
         if watcher.hit is None and not stopped:
             # the last checkpoint's check may still be running: give it a minute
