@@ -21,6 +21,8 @@ if ! python -c 'import warp, mujoco.mjx, brax, yourdfpy, trimesh' 2>>"$R/chain.l
   log "warp/mjx/brax missing: a fresh machine? run call 1 (docs/gpu/README.md) first"; pack; exit 3
 fi
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
+# re-pack every 10 s too, so a call cut mid-step still returns that step's log so far
+( while sleep 10; do pack; done ) &
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader >> "$R/chain.log" 2>&1
 python -c 'import jax, mujoco, warp; print("jax", jax.__version__, "mujoco", mujoco.__version__, "warp", warp.__version__)' >> "$R/chain.log" 2>&1
 # step NAME TIMEOUT_S CMD...: run one step (skipped when too little time is left), log, pack.
