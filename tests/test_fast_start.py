@@ -1,5 +1,5 @@
 """Two levers on a GPU run's cold start, checked on the CPU: MuJoCo Warp's modules built in a
-background thread while JAX compiles, and XLA's GPU autotuning off by default for training."""
+background thread while JAX compiles, and XLA's GPU autotuning off when asked."""
 
 from __future__ import annotations
 
@@ -14,17 +14,15 @@ needs_warp = pytest.mark.skipif(
 )
 
 
-def test_autotuning_is_off_unless_the_user_says_otherwise():
+def test_autotuning_is_off_only_when_asked():
     env = {}
-    assert "off" in apply_training_defaults(env) and env["XLA_FLAGS"] == f"{AUTOTUNE_FLAG}=0"
-    env = {"XLA_FLAGS": "--xla_dump_to=/tmp/x"}
-    apply_training_defaults(env)
+    assert "on (XLA's default" in apply_training_defaults(env) and "XLA_FLAGS" not in env
+    env = {"SCORPION_MJX_XLA_AUTOTUNE": "0", "XLA_FLAGS": "--xla_dump_to=/tmp/x"}
+    assert "off" in apply_training_defaults(env)
     assert env["XLA_FLAGS"] == f"--xla_dump_to=/tmp/x {AUTOTUNE_FLAG}=0"
-    env = {"XLA_FLAGS": f"{AUTOTUNE_FLAG}=4"}  # the user's level stays
+    env = {"SCORPION_MJX_XLA_AUTOTUNE": "0", "XLA_FLAGS": f"{AUTOTUNE_FLAG}=4"}  # the user's
     assert "as XLA_FLAGS sets it" in apply_training_defaults(env)
     assert env["XLA_FLAGS"] == f"{AUTOTUNE_FLAG}=4"
-    env = {"SCORPION_MJX_XLA_AUTOTUNE": "1"}
-    assert "on" in apply_training_defaults(env) and "XLA_FLAGS" not in env
 
 
 def test_no_warmup_for_the_jax_implementation_or_without_physics():
