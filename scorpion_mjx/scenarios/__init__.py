@@ -54,9 +54,8 @@ from scorpion_mjx.scenarios.apply import (
     episode_updates,
     load_mj_model,
 )
-from scorpion_mjx.scenarios.base import EpisodeStart, Scenario, ScenarioError
+from scorpion_mjx.scenarios.base import Composite, EpisodeStart, Scenario, ScenarioError, compose
 from scorpion_mjx.scenarios.body import LegTolerance, Payload
-from scorpion_mjx.scenarios.compose import Composite, compose
 from scorpion_mjx.scenarios.faults import (
     Backlash,
     LostFoot,

@@ -21,7 +21,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from scorpion_mjx.scenarios.base import ScenarioError
+from scorpion_mjx.scenarios.errors import ScenarioError
 
 BASE_BODY = "base"
 #: Actuators of the two drive motors, by side.

@@ -18,9 +18,8 @@ import dataclasses
 import typing
 from typing import Any
 
-from scorpion_mjx.scenarios.base import Scenario, ScenarioError
+from scorpion_mjx.scenarios.base import Scenario, ScenarioError, compose
 from scorpion_mjx.scenarios.body import LegTolerance, Payload
-from scorpion_mjx.scenarios.compose import compose
 from scorpion_mjx.scenarios.faults import Backlash, LostFoot, MotorDeadband, TailStuck, WeakMotor
 from scorpion_mjx.scenarios.signals import ActionLatency, ObservationNoise, YawDrift
 from scorpion_mjx.scenarios.terrain import Rough, StepField

@@ -5,7 +5,7 @@ engines run every scenario's control and sensing hooks through.
 
 - controls: ``task.action_to_controls`` (the task's scaling, unchanged) gives the commands of
   ``task.POLICY_ACTUATORS`` (M_L, M_R in rad/s, tail in rad); each scenario's ``control`` then
-  transforms them, in the order of :func:`~scorpion_mjx.scenarios.compose.compose` (latency
+  transforms them, in the order of :func:`~scorpion_mjx.scenarios.base.compose` (latency
   first: it delays the command as sent; then the drive's faults);
 - observation: each scenario's ``sense_pose`` transforms the base pose the observer reports,
   ``task.observation`` (unchanged) makes the observation from it, and ``sense_obs`` adds noise.
