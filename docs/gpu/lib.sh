@@ -15,10 +15,14 @@ SP=$(python -c 'import site; print(site.getsitepackages()[0])')
 python -c 'import warp' 2>/dev/null || {
   [ -f runs/warp.part ] && [ -f .gpuwB/part ] && cat runs/warp.part .gpuwB/part | xz -d | tar -xf - -C "$SP" \
     && log "warp extracted into $SP"; }
-if ! python -c 'import warp, mujoco.mjx, brax, yourdfpy' 2>>"$R/chain.log"; then
+# the few wheels that did not fit call 1 travel with the second part
+python -c 'import trimesh, tensorboardX' 2>/dev/null || python -m pip install --no-deps -q .gpuwB/*.whl
+if ! python -c 'import warp, mujoco.mjx, brax, yourdfpy, trimesh' 2>>"$R/chain.log"; then
   log "warp/mjx/brax missing: a fresh machine? run call 1 (docs/gpu/README.md) first"; pack; exit 3
 fi
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
+# re-pack every 10 s too, so a call cut mid-step still returns that step's log so far
+( while sleep 10; do pack; done ) &
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader >> "$R/chain.log" 2>&1
 python -c 'import jax, mujoco, warp; print("jax", jax.__version__, "mujoco", mujoco.__version__, "warp", warp.__version__)' >> "$R/chain.log" 2>&1
 # step NAME TIMEOUT_S CMD...: run one step (skipped when too little time is left), log, pack.

@@ -72,6 +72,8 @@ HELP = {
     "name": "run name (default: the preset's); the run dir is RUNS_ROOT/NAME-TIMESTAMP",
     "max_wall_s": "wall-clock budget in seconds, compile included: end at the last eval that "
     "fits it, then export and evaluate as usual ('none' = no limit)",
+    "progress_every_s": "seconds between progress lines inside an eval interval (env steps/s, "
+    "ETA), when JAX runs on the CPU ('none' = lines at evals only)",
     "evaluate": "run scorpion_mjx.evaluation on the exported policy at the end (if present)",
 }
 _SKIP = {"preset"}
@@ -297,6 +299,10 @@ def _export(src: str, out: str | None, fmt: str) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    from scorpion_mjx.training.xla_flags import apply_training_defaults
+
+    # before anything starts JAX's backend (choosing the default preset does)
+    os.environ["SCORPION_MJX_XLA_NOTE"] = apply_training_defaults()
     if args.export:
         return _export(args.export, args.out, args.format or "npz")
     if args.format is not None:

@@ -95,11 +95,13 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
     return make_env(backend=cfg.backend, task=task, config=env_cfg, model_path=cfg.model_path)
 
 
-def _training_wrap_fn():
+def _training_wrap_fn(on_env_steps: Any = None):
     """Brax ``wrap_env_fn``: a ``final_distance_cm`` metric, and restarts from fresh random starts.
 
     The metric is the distance at an episode's last step (time limit or termination) and 0
-    before it, so the evaluator's per-episode sum is the final distance.
+    before it, so the evaluator's per-episode sum is the final distance. ``on_env_steps(n)``,
+    if given, is called on the host after every batched step of ``n`` envs (one
+    ``jax.debug.callback`` without operands: ``live_progress.LiveProgress.add``).
     """
     import jax
     import jax.numpy as jnp
@@ -190,6 +192,8 @@ def _training_wrap_fn():
                     where_done, fresh.info["scenario"], info["scenario"]
                 )
             obs = where_done(fresh.obs, state.obs)
+            if on_env_steps is not None:
+                jax.debug.callback(functools.partial(on_env_steps, int(state.done.shape[0])))
             return state.replace(pipeline_state=pipeline_state, obs=obs, info=info)
 
     def wrap(env, episode_length=1000, action_repeat=1, randomization_fn=None):
@@ -353,6 +357,7 @@ def run_training(
     )
     from scorpion_mjx.training.compile_log import FIRST_EPOCH_END, TRAINING_START, CompileLog
     from scorpion_mjx.training.criterion import CriterionWatcher, process_age_s
+    from scorpion_mjx.training.live_progress import LiveProgress
     from scorpion_mjx.training.progress import CompileTimer, ProgressLogger, plot_learning_curve
 
     brax_compat.apply()
@@ -452,6 +457,13 @@ def run_training(
     # --- env and networks ------------------------------------------------------------------
     if env is None:
         env = make_training_env(cfg, task)
+    if os.environ.get("SCORPION_MJX_XLA_NOTE") and jax.default_backend() == "gpu":
+        log(os.environ["SCORPION_MJX_XLA_NOTE"])
+    from scorpion_mjx.envs import warp_warmup
+
+    warmup = warp_warmup.start(getattr(getattr(env, "unwrapped", env), "physics", None), log)
+    if warmup is not None:
+        log("MuJoCo Warp: building its CUDA modules in a background thread while JAX compiles")
     obs_size = env.observation_size
     if obs_size != task.observation_size:
         raise ValueError(f"env observation size {obs_size} != task's {task.observation_size}")
@@ -517,6 +529,15 @@ def run_training(
         stream=stream,
     )
     last_saved = {"step": offset}
+    live = None
+    if cfg.progress_every_s and proc_id == 0 and jax.default_backend() == "cpu":
+        # Lines between evals (see live_progress): CPU only, where the callback is cheap.
+        live = LiveProgress(
+            total_target,
+            every_s=cfg.progress_every_s,
+            emit=log,
+            eval_estimate_s=lambda k: k * logger.eval_s / max(logger.calls, 1),
+        )
 
     compile_log = CompileLog()
 
@@ -526,6 +547,8 @@ def run_training(
             compile_log.mark(TRAINING_START)
             return
         compile_log.mark(FIRST_EPOCH_END)
+        if live is not None:
+            live.end_interval()
         logger.mark_epoch_end()
         gstep = offset + int(step)
         timing_marks.setdefault("first_epoch_end_process_s", process_age_s())
@@ -555,6 +578,9 @@ def run_training(
                     f"wall budget: {used:.0f}s used, another interval takes ~{next_s:.0f}s, "
                     f"budget {cfg.max_wall_s:.0f}s"
                 )
+        if live is not None:
+            gstep = offset + int(step)
+            live.start_interval(gstep, min(gstep + per_eval, total_target))
 
     result_params, stopped = None, False
     final_policy_step = None
@@ -587,7 +613,7 @@ def run_training(
             num_eval_envs=cfg.num_eval_envs,
             deterministic_eval=cfg.deterministic_eval,
             max_devices_per_host=cfg.max_devices,
-            wrap_env_fn=_training_wrap_fn(),
+            wrap_env_fn=_training_wrap_fn(live.add if live is not None else None),
             progress_fn=progress_fn,
             policy_params_fn=policy_params_fn,
             restore_params=restore_params,
@@ -615,6 +641,8 @@ def run_training(
             log(compile_log.describe())
             compile_log.write(run_dir / "compile_log.json")
 
+    if warmup is not None:
+        log(warmup.describe())
     if watcher is not None:
         if watcher.hit is None and not stopped:
             # the last checkpoint's check may still be running: give it a minute

@@ -9,8 +9,10 @@ to validate and report.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,11 +21,15 @@ import numpy as np
 
 from scorpion_mjx.urdf2mjcf.actuators import build_actuators
 from scorpion_mjx.urdf2mjcf.config import ConversionConfig
-from scorpion_mjx.urdf2mjcf.errors import URDFConversionError
+from scorpion_mjx.urdf2mjcf.errors import Issues, URDFConversionError
 from scorpion_mjx.urdf2mjcf.loops import add_loop_sites, check_and_close, loop_exclusions
-from scorpion_mjx.urdf2mjcf.model import build_robot
+from scorpion_mjx.urdf2mjcf.mjx_check import check as mjx_check
+from scorpion_mjx.urdf2mjcf.mjx_check import collision_pairs
+from scorpion_mjx.urdf2mjcf.model import RobotSpec, build_robot
 from scorpion_mjx.urdf2mjcf.parsing import parse_urdf
+from scorpion_mjx.urdf2mjcf.spatial import fmtv
 from scorpion_mjx.urdf2mjcf.writer import RobotWriter, header, scene_xml
+from scorpion_mjx.urdf2mjcf.xacro_input import is_xacro, run_xacro
 
 COLLISION_GROUP = 3
 
@@ -38,6 +44,7 @@ class ConversionResult:
     assets: dict[str, bytes]
     report: dict
     config: ConversionConfig = field(repr=False)
+    model: mujoco.MjModel | None = field(default=None, repr=False, compare=False)  # the scene
 
     @property
     def robot_file(self) -> str:
@@ -67,6 +74,18 @@ class ConversionResult:
         )
 
 
+@contextlib.contextmanager
+def mujoco_warnings() -> Iterator[list[str]]:
+    """Collect the warnings MuJoCo's compiler emits (instead of printing them) in a list."""
+    got: list[str] = []
+    prev = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(got.append)
+    try:
+        yield got
+    finally:
+        mujoco.set_mju_user_warning(prev)
+
+
 def _vfs(cfg: ConversionConfig, assets: dict[str, bytes], include: str | None) -> dict:
     vfs = {f"{cfg.mesh_dir}/{k}": v for k, v in assets.items()}
     if include is not None:
@@ -84,19 +103,80 @@ def _compile(
         raise URDFConversionError(f"MuJoCo rejected the converted model: {msg}") from None
 
 
-def _compile_tree(writer: RobotWriter, robot, cfg, assets) -> mujoco.MjModel:
+def _failing_mesh(e: URDFConversionError, robot: RobotSpec, cfg, assets: dict):
+    """The mesh asset a MuJoCo error is about: named as the element, its file quoted, or else
+    the first mesh that fails to compile on its own (MuJoCo's message does not always say)."""
+    hit = re.search(r"Element name '([^']+)'", str(e))
+    for m in robot.meshes.meshes:
+        if hit and m.name == hit.group(1):
+            return m
+    for m in robot.meshes.meshes:
+        if f"/{m.file}'" in str(e) or f"'{m.file}'" in str(e):
+            return m
+    if hit:  # an element that is not a mesh: not a mesh error
+        return None
+    for m in robot.meshes.meshes:
+        scale = "" if m.scale == (1.0, 1.0, 1.0) else f' scale="{fmtv(m.scale)}"'
+        shell = ' inertia="shell"' if m.shell else ""
+        xml = (
+            f'<mujoco><compiler meshdir="{cfg.mesh_dir}"/><asset><mesh name="m" '
+            f'file="{m.file}"{scale}{shell}/></asset><worldbody><geom type="mesh" mesh="m"/>'
+            "</worldbody></mujoco>"
+        )
+        try:
+            _compile(xml, cfg, assets)
+        except URDFConversionError:
+            return m
+    return None
+
+
+def _reason(e: URDFConversionError) -> str:
+    """MuJoCo's message without our prefix, its 'Error: ' and the generated element's name."""
+    reason = str(e).removeprefix("MuJoCo rejected the converted model: ")
+    return re.sub(r"\s*Element name '[^']+', id \d+.*$", "", reason).removeprefix("Error: ")
+
+
+def _mesh_error(e: URDFConversionError, robot: RobotSpec, mesh) -> URDFConversionError:
+    """MuJoCo's error about a mesh asset -> the same error naming the URDF element(s) that use
+    the mesh file, so that the message points into the URDF, not into the generated MJCF."""
+    users = robot.meshes.users.get(mesh.name, [])
+    where = users[0] if users else f"mesh '{mesh.file}'"
+    more = f" (and {len(users) - 1} more)" if len(users) > 1 else ""
+    src = robot.meshes.sources.get(mesh.file)
+    name = src.name if src is not None else mesh.file
+    return URDFConversionError(f"{where}{more}: MuJoCo cannot use mesh '{name}': {_reason(e)}")
+
+
+def _compile_tree(
+    writer: RobotWriter, robot: RobotSpec, cfg, assets: dict, issues: Issues
+) -> mujoco.MjModel:
     """Compile the tree (root at the origin). Meshes MuJoCo finds too flat for a volume
-    (open or planar visual meshes) are switched to inertia="shell" and the compile retried."""
-    by_name = {m.name: m for m in robot.meshes.meshes}
+    (open or planar visual meshes) are switched to inertia="shell", an OBJ MuJoCo's decoder
+    refuses is converted to STL (trimesh), and the compile retried; any other mesh error is
+    reported against the URDF element that uses the mesh."""
+    reencoded: set[str] = set()
     while True:
         try:
             return _compile(writer.robot_xml(root_pos=(0.0, 0.0, 0.0)), cfg, assets)
         except URDFConversionError as e:
-            hit = re.search(r"mesh volume is too small: (\S+)", str(e))
-            mesh = by_name.get(hit.group(1)) if hit else None
-            if mesh is None or mesh.shell:
+            mesh = _failing_mesh(e, robot, cfg, assets)
+            if mesh is None:
                 raise
-            mesh.shell = True
+            if "mesh volume is too small" in str(e) and not mesh.shell:
+                mesh.shell = True
+                continue
+            where = (robot.meshes.users.get(mesh.name) or [f"mesh '{mesh.file}'"])[0]
+            old = mesh.file
+            if old not in reencoded and robot.meshes.reencode(mesh, where):
+                reencoded.add(mesh.file)
+                assets.clear()
+                assets.update(robot.meshes.files)
+                issues.warn(
+                    f"{where}: MuJoCo's OBJ reader refuses '{old}' ({_reason(e)[:120]}); "
+                    "converted to STL"
+                )
+                continue
+            raise _mesh_error(e, robot, mesh) from None
 
 
 def lowest_collision_z(m: mujoco.MjModel, d: mujoco.MjData) -> float | None:
@@ -134,24 +214,42 @@ def lowest_collision_z(m: mujoco.MjModel, d: mujoco.MjData) -> float | None:
 
 def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> ConversionResult:
     """Convert a URDF (tree + ``<loop_joint>`` + ``<transmission>`` + ``<mimic>``) to MJCF.
+    A ``*.xacro`` file is expanded first (``cfg.xacro_args``; needs the ``xacro`` package).
 
-    ``report`` keys: urdf, model_name, nlinks, nbody (MuJoCo's, world included), njnt, nq, nv,
-    ngeom, nsite, nmesh, nloops, neq, nexclude, nactuators, total_mass, root_pos, actuators
-    (name -> type), loops (name -> gap at q = 0 in m).
+    ``report`` keys: urdf, model_name, root_link, nlinks, nbody (MuJoCo's, world included),
+    njnt, nq, nv, ngeom, nsite, nmesh, nloops, neq, nexclude, nactuators, total_mass, root_pos,
+    free_joint (its name, or None for a fixed base), actuators (name -> type), loops (name ->
+    gap at q = 0 in m), skipped_geoms, warnings (every interpretation the converter applied;
+    with ``cfg.strict`` those marked lenient are errors instead), mjx (what MJX-JAX or MuJoCo
+    Warp would refuse or run slowly in the scene, :mod:`mjx_check`).
     """
     cfg = cfg or ConversionConfig()
     urdf_path = Path(urdf_path)
-    urdf = parse_urdf(urdf_path)
+    issues = Issues(strict=cfg.strict)
+    data = None
+    if is_xacro(urdf_path):
+        data = run_xacro(urdf_path, cfg.xacro_args, cfg.package_dirs)
+    urdf = parse_urdf(urdf_path, issues, data)
     if not cfg.model_name:
         cfg = dataclasses.replace(cfg, model_name=urdf.name)
-    robot = build_robot(urdf, cfg)
+    robot = build_robot(urdf, cfg, issues)
     add_loop_sites(robot)
-    actuators = build_actuators(urdf, cfg)
+    actuators = build_actuators(urdf, cfg, robot, issues)
     writer = RobotWriter(cfg, robot)
     assets = dict(robot.meshes.files)
+    with mujoco_warnings() as compiler_warnings:
+        res = _convert(urdf, urdf_path, cfg, robot, actuators, writer, assets, issues)
+    for w in dict.fromkeys(compiler_warnings):
+        issues.warn(f"MuJoCo's compiler: {' '.join(w.split())}")
+    res.report["warnings"] = list(issues.warnings)
+    return res
+
+
+def _convert(urdf, urdf_path, cfg, robot, actuators, writer, assets, issues) -> ConversionResult:
+    """The compile steps of :func:`convert`, from the built robot to the result."""
 
     # 1) the tree alone, root at the origin: forward kinematics at q = 0
-    m0 = _compile_tree(writer, robot, cfg, assets)
+    m0 = _compile_tree(writer, robot, cfg, assets, issues)
     d0 = mujoco.MjData(m0)
     mujoco.mj_kinematics(m0, d0)
     if cfg.root_pos == "auto":
@@ -167,7 +265,7 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     equalities = check_and_close(robot, cfg, m0, d0)
     excludes = loop_exclusions(robot)
 
-    # 2) everything, to get qpos0 for the keyframe; 3) final text, compiled as a check
+    # 2) final text, compiled as a check and for the report
     parts = dict(
         root_pos=root_pos,
         equalities=equalities,
@@ -175,8 +273,11 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
         excludes=excludes,
         actuators=actuators,
     )
-    m1 = _compile(writer.robot_xml(**parts), cfg, assets)
-    keyframe = [float(x) for x in m1.qpos0]
+    # the home keyframe is qpos0: the tree's, with the free root moved to root_pos (equalities
+    # and actuators do not change qpos0, so no compile of them is needed for it)
+    keyframe = [float(x) for x in m0.qpos0]
+    if robot.free_joint is not None:
+        keyframe[0:3] = [float(x) for x in root_pos]
     name = urdf_path.name
     robot_xml = writer.robot_xml(
         **parts, keyframe=keyframe, header_text=header(name, f"robot model '{cfg.model_name}'")
@@ -186,6 +287,7 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
     report = {
         "urdf": name,
         "model_name": cfg.model_name,
+        "root_link": urdf.root,
         "nlinks": len(urdf.links),
         "nbody": int(m.nbody),
         "njnt": int(m.njnt),
@@ -200,12 +302,15 @@ def convert(urdf_path: str | Path, cfg: ConversionConfig | None = None) -> Conve
         "nactuators": int(m.nu),
         "total_mass": float(np.sum(m.body_mass)),
         "root_pos": [float(x) for x in root_pos],
+        "free_joint": robot.free_joint.name if robot.free_joint is not None else None,
         "actuators": {a.name: a.tag for a in actuators},
         "loops": gaps,
         "skipped_geoms": list(robot.skipped_geoms),
-        "warnings": list(robot.warnings),
+        "warnings": list(issues.warnings),
+        "mjx": [f.line() for f in mjx_check(m)],
+        "collision_pairs": len(collision_pairs(m)),
     }
-    return ConversionResult(robot_xml, scene, assets, report, cfg)
+    return ConversionResult(robot_xml, scene, assets, report, cfg, m)
 
 
 def write_mjcf(res: ConversionResult, out_dir: str | Path) -> list[Path]:
