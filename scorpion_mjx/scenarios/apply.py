@@ -20,10 +20,11 @@ from scorpion_mjx.scenarios.terrain import terrain_model
 
 
 def _parts(scenario: Scenario | Iterable[Scenario] | None) -> list[Scenario]:
+    """The single scenarios to apply; the nominal one (a bare ``Scenario``) edits nothing."""
     if scenario is None:
         return []
     if isinstance(scenario, Scenario):
-        return list(scenario.parts())
+        return [p for p in scenario.parts() if type(p) is not Scenario]
     out: list[Scenario] = []
     for s in scenario:
         if not isinstance(s, Scenario):
@@ -58,6 +59,8 @@ def apply_to_mj_model(
 
     Terrain must already be in ``m`` (see :func:`load_mj_model`)."""
     parts = _parts(scenario)
+    if not parts:  # nominal: nothing to edit (and no robot interface to ask the model for)
+        return set()
     robot = robot if robot is not None else RobotIndex.of(m)
     fields = NumpyFields(m)
     for p in parts:
