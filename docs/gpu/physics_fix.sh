@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Device call: the 2026-12-17 physics change on a GPU. MuJoCo Warp at 16,384 envs beside C
+# MuJoCo (all host cores) on the committed model, then on the model before the change (from
+# git, commit 44a68f2), in one process each; then the physics-validity counts (NaN, bad
+# acceleration, loop gap >= 1 mm) under random actions over the randomization range, >= 1e6 env
+# steps each, on MuJoCo Warp and MJX-JAX, and on rough terrain.
+# Usage (after call 1): TOTAL=560 bash docs/gpu/physics_fix.sh   (carry .gpuwB)
+source docs/gpu/lib.sh
+mkdir -p /tmp/old && for f in scene.xml scorpion.xml; do git show 44a68f2:models/mjcf/$f > /tmp/old/$f 2>/dev/null; done
+step bench-new 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 --threads all \
+  --case-timeout 110 --time-budget 120 --note "committed model (2026-12-17 physics change)" --out "$R/bench-new.json"
+[ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
+  --threads all --model /tmp/old/scene.xml --case-timeout 110 --time-budget 120 \
+  --note "model before the 2026-12-17 physics change, same machine" --out "$R/bench-old.json"
+step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 16384 --env-steps 1048576 \
+  --out "$R/validity-warp.json" --note "MuJoCo Warp, random actions over the randomization range"
+step validity-mjx 150 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 16384 --env-steps 1048576 \
+  --out "$R/validity-mjx.json" --note "MJX-JAX, random actions over the randomization range"
+step validity-warp-rough 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
+  --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain"
+log done; pack
