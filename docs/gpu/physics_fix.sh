@@ -6,7 +6,8 @@
 # steps each, on MuJoCo Warp and MJX-JAX, and on rough terrain.
 # Usage (after call 1): TOTAL=560 bash docs/gpu/physics_fix.sh   (carry .gpuwB)
 source docs/gpu/lib.sh
-mkdir -p /tmp/old && for f in scene.xml scorpion.xml; do git show 44a68f2:models/mjcf/$f > /tmp/old/$f 2>/dev/null; done
+# the old model travels in .gpuwB/old/ (the machine has no git history): build_carry.sh puts it there
+mkdir -p /tmp/old && cp .gpuwB/old/*.xml /tmp/old/ 2>/dev/null
 step bench-new 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 --threads all \
   --case-timeout 110 --time-budget 120 --note "committed model (2026-12-17 physics change)" --out "$R/bench-new.json"
 [ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
