@@ -157,6 +157,8 @@ def names_a_pattern(name: str) -> bool:
 def entry_point(argv: tuple[str, ...]) -> tuple[Entry | None, list[str], str | None]:
     """(entry, its arguments, error) for a command; (None, [], None) for any other program."""
     prog = argv[0]
+    if prog.endswith(":"):
+        return None, [], None  # a program's printed message ("scorpion-x: error: ..."), not a call
     named = argv[2] if len(argv) > 2 and argv[1] == "-m" else prog
     if names_a_pattern(named):
         return None, [], None
@@ -437,6 +439,7 @@ def test_a_made_up_option_a_bad_choice_and_an_unknown_module_fail(tmp_path):
         "```\n"
         "| run | `python evaluate.py --seeds 3` |\n"
         "Any `python -m scorpion_mjx.X` or `scorpion-*` command; `train.py --not-a-command`.\n"
+        "It prints `scorpion-no-such-tool: error: bad --flag` and exits 2.\n"
     )
     errors, checked = check_pages([page])
     text = "\n".join(errors)
