@@ -3,7 +3,7 @@
 ``python -m scorpion_mjx.bench.report [FILE.json ...]`` (default: ``docs/benchmarks/*.json``)
 regenerates ``docs/benchmarks.md`` and ``docs/images/bench_steps_per_s.png`` from the committed
 JSON files (each a list of records written by ``python -m scorpion_mjx.bench --out``).
-``--check`` only validates the files; ``--table`` prints the tables.
+``--check`` only validates the files.
 """
 
 from __future__ import annotations
@@ -38,8 +38,6 @@ def load(paths: Iterable[str | os.PathLike]) -> list[dict[str, Any]]:
     records: list[dict[str, Any]] = []
     for path in paths:
         data = json.loads(Path(path).read_text())
-        if isinstance(data, dict):
-            data = data.get("records", [])
         if not isinstance(data, list):
             raise ValueError(f"{path}: expected a JSON list of records")
         for rec in data:
@@ -727,11 +725,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--docs", type=Path, default=DOCS_PAGE, help="markdown page to write")
     ap.add_argument("--plot", type=Path, default=PLOT_PATH, help="PNG to write")
-    ap.add_argument(
-        "--render-docs", action="store_true", help="write the page and plot (the default)"
-    )
     ap.add_argument("--check", action="store_true", help="only validate the files")
-    ap.add_argument("--table", action="store_true", help="print the tables too")
     args = ap.parse_args(argv)
     files = args.files or sorted(glob.glob(RESULTS_GLOB))
     if not files:
@@ -746,8 +740,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         print(f"{len(records)} records in {len(files)} files, {bad} problems")
         return 1 if bad else 0
-    if args.table:
-        print(format_table(label_versions([r for r in records if r.get("engine") != "train"])))
     docs, png = render_docs(files, args.docs, args.plot)
     print(f"wrote {docs}" + (f" and {png}" if png else ""))
     return 0
