@@ -183,13 +183,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="stop starting cases after this many seconds in all (default: none)",
     )
     ap.add_argument(
-        "--compile-cache",
-        default=None,
-        help="JAX persistent compilation cache shared by the cases (default: a fresh temporary "
-        "directory per run, so that the start-state reset compiled for one engine is reused by "
-        "the next at the same batch size while every rollout's compile time stays real)",
-    )
-    ap.add_argument(
         "--in-process", action="store_true", help="run cases in this process (no timeouts)"
     )
     ap.add_argument("--worker", default=None, help=argparse.SUPPRESS)
@@ -200,10 +193,11 @@ def build_parser() -> argparse.ArgumentParser:
 # subprocess plumbing
 # ----------------------------------------------------------------------------------------
 def probe_platform(timeout: float = 180.0) -> tuple[str, str]:
-    """(platform 'cpu'|'gpu', device description) from JAX in a throwaway process."""
+    """(platform 'cpu'|'gpu', device description) from JAX in a throwaway process, described
+    by the cases' own :func:`common.jax_device` so that parent and cases name it alike."""
     code = (
-        "import jax; d = jax.devices()[0]; "
-        "print('@@', d.platform, '|', getattr(d, 'device_kind', d), '|', len(jax.devices()))"
+        "from scorpion_mjx.bench.common import jax_device; d, p = jax_device(); "
+        "print('@@', p, '|', d)"
     )
     try:
         out = subprocess.run(
@@ -217,16 +211,14 @@ def probe_platform(timeout: float = 180.0) -> tuple[str, str]:
         return "cpu", common.cpu_device()
     for line in out.splitlines():
         if line.startswith("@@"):
-            plat, kind, n = (s.strip() for s in line[2:].split("|"))
-            if plat == "cpu":
-                return "cpu", common.cpu_device()
-            return "gpu", kind + (f" (x{n})" if n != "1" else "")
+            plat, device = (s.strip() for s in line[2:].split("|", 1))
+            return ("cpu" if plat == "cpu" else "gpu"), device
     return "cpu", common.cpu_device()
 
 
 def child_env(engine: str, platform: str) -> dict[str, str]:
     env = dict(os.environ)
-    if engine in ("mujoco", "pybullet") or (engine in ("mujoco-env",) and platform == "gpu"):
+    if engine in ("mujoco", "pybullet") or (engine == "mujoco-env" and platform == "gpu"):
         env["JAX_PLATFORMS"] = "cpu"  # JAX only builds start states / control tables here
         env.setdefault("NPROC", "1")
     elif platform == "cpu":
@@ -429,7 +421,7 @@ def choose_control_steps(default: int, prev: dict | None, n: int, target_s: floa
     predicted (pessimistically: rates grow with batch) from the previous size's rate."""
     if not prev or not prev.get("physics_steps_per_s"):
         return default
-    per_step = n * (prev.get("substeps") or 20) / prev["physics_steps_per_s"]
+    per_step = n * prev["substeps"] / prev["physics_steps_per_s"]
     return int(max(1, min(default, math.floor(target_s / max(per_step, 1e-9)))))
 
 
@@ -484,8 +476,11 @@ def main(argv: list[str] | None = None) -> int:
     runner = run_in_process if args.in_process else None
     tmp_cache = None
     if not args.in_process and "JAX_COMPILATION_CACHE_DIR" not in os.environ:
-        cache = args.compile_cache or (tmp_cache := tempfile.mkdtemp(prefix="scorpion-bench-jit-"))
-        os.environ["JAX_COMPILATION_CACHE_DIR"] = str(cache)  # inherited by the cases
+        # A fresh cache per run, inherited by the cases: the start-state reset compiled for one
+        # engine is reused by the next at the same batch size, while every rollout's compile
+        # time stays real. JAX_COMPILATION_CACHE_DIR, if set, is used as it is.
+        tmp_cache = tempfile.mkdtemp(prefix="scorpion-bench-jit-")
+        os.environ["JAX_COMPILATION_CACHE_DIR"] = tmp_cache
     try:
         _sweep(
             args, engines, platform, control_steps, min_time, run_id, records, runner, argv,
@@ -521,9 +516,8 @@ def _sweep(
     runner: Any,
     argv: list[str] | None,
     t_start: float,
-    device: str | None = None,
+    device: str,
 ) -> None:
-
     for engine in engines:
         why = E.unavailable(engine, args.ppo_backend)
         if why:
@@ -561,7 +555,7 @@ def _sweep(
                     timeout = min(timeout, max(left, 5.0))
                 if stop is None and prev and prev.get("physics_steps_per_s") and engine != "ppo":
                     cs = case["control_steps"]
-                    need = 2 * n * cs * (prev.get("substeps") or 20) / prev["physics_steps_per_s"]
+                    need = 2 * n * cs * prev["substeps"] / prev["physics_steps_per_s"]
                     if need > timeout:
                         stop = (
                             f"num_envs={n} would take ~{need:.0f}s (> {timeout:.0f}s timeout) "
@@ -596,7 +590,7 @@ def _sweep(
                     if rec["status"] == "ok":
                         prev = rec
                 on_host = rec.get("platform") == "cpu"
-                if on_host and platform != "cpu" and device and runs_on_accelerator(engine, args):
+                if on_host and platform != "cpu" and runs_on_accelerator(engine, args):
                     # a case the parent recorded (skipped, timed out, crashed) ran, or would
                     # have run, on the accelerator: file it there, not under the host CPU
                     rec["device"], rec["platform"] = device, platform
