@@ -108,11 +108,11 @@ def test_pybullet_loop_closures_hold_while_walking():
     """After 1 s of walking with both cranks at 3.5 rad/s every loop gap stays < 5 mm."""
     import mujoco
 
-    from scorpion_mjx.bench.pybullet_engine import BulletScorpion, parse_urdf
+    from scorpion_mjx.bench.pybullet_engine import BulletScorpion, parse_loops
     from scorpion_mjx.paths import scene_path, urdf_path
     from scorpion_mjx.task import TaskConfig, action_to_controls
 
-    loops, _ = parse_urdf(urdf_path())
+    loops = parse_loops(urdf_path())
     m = mujoco.MjModel.from_xml_path(str(scene_path()))
     assert len(loops) == m.neq == 20
     sim = BulletScorpion()

@@ -8,6 +8,8 @@ JSON. Modules, lowest first (each imports only modules listed before it):
 - ``options``: the simulation overrides (``--model``, ``--env-config``) both command lines take;
 - ``pybullet_engine``: PyBullet, one env per process;
 - ``engines``: one function per engine, :func:`~scorpion_mjx.bench.engines.run_case` for one case;
+- ``validity``: NaN, bad-acceleration and loop-gap counts under random actions over the
+  scenario range (``python -m scorpion_mjx.bench.validity``);
 - ``stages``, ``warp_stages``: where an MJX / MuJoCo Warp physics step spends its time;
 - ``report``: tables, JSON checks, the docs page and the plot;
 - ``__main__``: the benchmark's command line (a subprocess per case).

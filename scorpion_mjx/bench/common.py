@@ -15,6 +15,8 @@ import os
 import platform
 import resource
 import sys
+import time
+from collections.abc import Callable
 from datetime import UTC, datetime
 from typing import Any
 
@@ -166,6 +168,26 @@ def is_oom(exc: BaseException) -> bool:
         s in text
         for s in ("resource_exhausted", "out of memory", "outofmemory", "oom", "cuda_error_out")
     )
+
+
+def timed_calls(
+    call: Callable[[], Any], min_time_s: float, warmup_s: float | None = None
+) -> tuple[int, float]:
+    """(calls, seconds) a case's rate is measured over, the one timing rule of every engine.
+
+    The warm-up call itself (``warmup_s``, already made) when it lasted ``min_time_s``: a long
+    warm-up is a measurement in its own right (JAX engines are compiled ahead). Otherwise
+    ``call()`` repeated until ``min_time_s`` has passed. ``warmup_s=None`` never counts the
+    warm-up (MuJoCo Warp: its first call also loads modules and captures the CUDA graph)."""
+    if warmup_s is not None and warmup_s >= min_time_s:
+        return 1, warmup_s
+    calls, total = 0, 0.0
+    while calls == 0 or total < min_time_s:
+        t = time.perf_counter()
+        call()
+        total += time.perf_counter() - t
+        calls += 1
+    return calls, total
 
 
 def _loadavg() -> float | None:

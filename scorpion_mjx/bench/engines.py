@@ -48,6 +48,7 @@ from scorpion_mjx.bench.common import (
     make_bench_env,
     peak_memory,
     start_states,
+    timed_calls,
     variant_tags,
 )
 
@@ -71,17 +72,6 @@ def _fill_rates(rec: dict[str, Any], steps: int, seconds: float, num_envs: int) 
     seconds = max(seconds, 1e-9)
     rec["env_steps_per_s"] = num_envs * steps / seconds
     rec["physics_steps_per_s"] = num_envs * steps * rec["substeps"] / seconds
-
-
-def _timed_loop(call: Any, min_time_s: float, warm_s: float, max_calls: int = 10_000) -> tuple:
-    """Call ``call()`` until ``min_time_s`` has passed; returns (calls, seconds)."""
-    calls, total = 0, 0.0
-    while calls < max_calls and (calls == 0 or total < min_time_s):
-        t = time.perf_counter()
-        call()
-        total += time.perf_counter() - t
-        calls += 1
-    return calls, total
 
 
 # ----------------------------------------------------------------------------------------
@@ -183,14 +173,15 @@ def run_jax_rollout(
     rec["compile_s"] = time.perf_counter() - t
     log(f"  compiled in {rec['compile_s']:.1f}s")
 
-    holder = {"c": carry0, "t": 0, "invalid": 0.0}
+    holder: dict[str, Any] = {"c": carry0, "t": 0}
+    invalid: list[float] = []  # the env's invalid-state resets, per call
 
     def call() -> None:
         c, inv = compiled(holder["c"], jnp.int32(holder["t"]))
         jax.block_until_ready(c)
         holder["c"] = c
         holder["t"] += control_steps
-        holder["invalid"] += float(inv)
+        invalid.append(float(inv))
 
     t = time.perf_counter()
     call()
@@ -199,18 +190,15 @@ def run_jax_rollout(
     # A long warm-up of an XLA engine is a compile-free measurement (compiled ahead above). Not
     # on MuJoCo Warp: its first call also loads Warp's modules and captures the CUDA graph (on
     # a fresh H200 it took 5.0 s, a rate of 982k physics steps/s against 3.68M in later calls).
-    if rec["warmup_s"] >= min_time_s and impl != "warp":
-        calls, seconds = 1, rec["warmup_s"]
-    else:
-        holder["invalid"] = 0.0
-        calls, seconds = _timed_loop(call, min_time_s, rec["warmup_s"])
+    warm = None if impl == "warp" else rec["warmup_s"]
+    calls, seconds = timed_calls(call, min_time_s, warm)
     rec["timed_calls"] = calls
     _fill_rates(rec, calls * control_steps, seconds, num_envs)
     final = holder["c"] if raw else holder["c"].pipeline_state
     qpos, qvel = np.asarray(final.qpos), np.asarray(final.qvel)
     bad = ~(np.isfinite(qpos).all(axis=-1) & np.isfinite(qvel).all(axis=-1))
     rec["nan_count"] = int(bad.sum())
-    rec["invalid_count"] = None if raw else int(holder["invalid"])
+    rec["invalid_count"] = None if raw else int(sum(invalid[-calls:]))  # the timed calls
     rec["peak_mem_bytes"], rec["peak_mem_kind"] = peak_memory(use_jax=True)
     return rec
 
@@ -253,10 +241,7 @@ def run_mujoco(
     call()
     rec["warmup_s"] = time.perf_counter() - t
     log(f"  warm-up call ({control_steps} control steps) {rec['warmup_s']:.2f}s")
-    if rec["warmup_s"] >= min_time_s:
-        calls, seconds = 1, rec["warmup_s"]
-    else:
-        calls, seconds = _timed_loop(call, min_time_s, rec["warmup_s"])
+    calls, seconds = timed_calls(call, min_time_s, rec["warmup_s"])
     rec["timed_calls"] = calls
     _fill_rates(rec, calls * control_steps, seconds, num_envs)
     final = holder["s"]
@@ -310,7 +295,6 @@ def run_ppo(
     seed: int = 0,
     model_path: str | None = None,
     env_config: dict[str, Any] | None = None,
-    **_: Any,
 ) -> dict[str, Any]:
     import io
 

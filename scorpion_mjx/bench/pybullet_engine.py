@@ -18,7 +18,6 @@ waypoint env's (``env.reset``, ``env.controls``), passed in as arrays.
 
 from __future__ import annotations
 
-import math
 import multiprocessing as mp
 import time
 import xml.etree.ElementTree as ET
@@ -28,6 +27,18 @@ from typing import Any
 
 import numpy as np
 
+from scorpion_mjx.bench.common import (
+    ACTION_ENVS,
+    base_record,
+    control_table,
+    cpu_count,
+    log,
+    make_bench_env,
+    peak_memory,
+    start_states,
+    timed_calls,
+)
+
 #: Max force (N) of each loop-closing point-to-point constraint.
 LOOP_MAX_FORCE = 1000.0
 #: PyBullet's sequential-impulse iterations per step. At the model's 1/150 s timestep 50 left
@@ -35,20 +46,11 @@ LOOP_MAX_FORCE = 1000.0
 SOLVER_ITERATIONS = 100
 
 
-def _floats(text: str | None, n: int = 3) -> np.ndarray:
+def _floats(text: str | None) -> tuple[float, float, float]:
     if not text:
-        return np.zeros(n)
-    return np.array([float(v) for v in text.split()], dtype=float)
-
-
-def _rpy_matrix(rpy: np.ndarray) -> np.ndarray:
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))  # fmt: skip
-    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    return rz @ ry @ rx
+        return (0.0, 0.0, 0.0)
+    x, y, z = (float(v) for v in text.split())
+    return (x, y, z)
 
 
 @dataclass(frozen=True)
@@ -61,28 +63,22 @@ class Loop:
     xyz2: tuple[float, float, float]
 
 
-def parse_urdf(path: str | Path) -> tuple[list[Loop], dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """The ``<loop_joint>`` closures and each link's inertial frame (origin xyz, rotation)."""
-    root = ET.parse(str(path)).getroot()
-    inertial: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    for link in root.findall("link"):
-        origin = link.find("inertial/origin")
-        xyz = _floats(origin.get("xyz") if origin is not None else None)
-        rpy = _floats(origin.get("rpy") if origin is not None else None)
-        inertial[link.get("name")] = (xyz, _rpy_matrix(rpy))
+def parse_loops(path: str | Path) -> list[Loop]:
+    """The URDF's ``<loop_joint>`` closures (PyBullet's parser skips them). The links' inertial
+    frames the pivots need come from PyBullet itself (:class:`BulletScorpion`), not the URDF."""
     loops = []
-    for lj in root.findall("loop_joint"):
+    for lj in ET.parse(str(path)).getroot().findall("loop_joint"):
         l1, l2 = lj.find("link1"), lj.find("link2")
         loops.append(
             Loop(
                 name=lj.get("name"),
                 link1=l1.get("link"),
                 link2=l2.get("link"),
-                xyz1=tuple(_floats(l1.get("xyz"))),
-                xyz2=tuple(_floats(l2.get("xyz"))),
+                xyz1=_floats(l1.get("xyz")),
+                xyz2=_floats(l2.get("xyz")),
             )
         )
-    return loops, inertial
+    return loops
 
 
 def to_inertial_frame(point: Any, inertial: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
@@ -229,9 +225,8 @@ class BulletScorpion:
         # The inertial frames as PyBullet uses them: with off-diagonal inertia it rotates the
         # URDF's inertial frame onto the principal axes, so ask it rather than the URDF.
         self.inertial = {name: self._inertial_frame(li) for name, li in self.link_index.items()}
-        loops, _ = parse_urdf(self.urdf)
         self.loops = []
-        for lp in loops:
+        for lp in parse_loops(self.urdf):
             a, b = self.link_index[lp.link1], self.link_index[lp.link2]
             pa = to_inertial_frame(lp.xyz1, self.inertial[lp.link1])
             pb = to_inertial_frame(lp.xyz2, self.inertial[lp.link2])
@@ -340,15 +335,7 @@ def _one_env(args: dict[str, Any], barrier: Any = None, out: Any = None) -> dict
     w0 = time.perf_counter()
     call()
     warm = time.perf_counter() - w0
-    calls, total = 0, 0.0
-    if warm >= args["min_time_s"]:
-        calls, total = 1, warm
-    else:
-        while calls == 0 or total < args["min_time_s"]:
-            s = time.perf_counter()
-            call()
-            total += time.perf_counter() - s
-            calls += 1
+    calls, total = timed_calls(call, args["min_time_s"], warm)
     pos = sim.base_position()
     res = {
         "setup_s": setup,
@@ -383,17 +370,6 @@ def run_pybullet(
     model_path: str | None = None,
 ) -> dict[str, Any]:
     import pybullet  # noqa: F401 - fail early if missing
-
-    from scorpion_mjx.bench.common import (
-        ACTION_ENVS,
-        base_record,
-        control_table,
-        cpu_count,
-        log,
-        make_bench_env,
-        peak_memory,
-        start_states,
-    )
 
     if num_envs > cpu_count():
         raise ValueError(

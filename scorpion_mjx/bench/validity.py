@@ -39,7 +39,7 @@ import numpy as np
 
 from scorpion_mjx import scenarios as sc
 from scorpion_mjx import task
-from scorpion_mjx.bench.engines import base_record, jax_device, log, peak_memory
+from scorpion_mjx.bench.common import base_record, jax_device, log, peak_memory
 from scorpion_mjx.paths import scene_path
 
 ENGINES: tuple[str, ...] = ("mujoco", "mjx", "warp")
