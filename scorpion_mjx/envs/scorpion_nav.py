@@ -16,6 +16,11 @@ model variant, and its control/sensing hooks and start-dependent model fields li
 the model, ``sys`` is the physics model (the ``mjx.Model`` on the ``mjx`` backend) and can be
 set, as Brax's ``DomainRandomizationVmapWrapper`` does (``scenarios.randomization_fn``).
 
+Per-episode randomization (``randomization=``, a name of ``scenarios.RANDOMIZATIONS``): every
+reset draws the episode's uniforms into ``info["scenario"]["u"]``; every step rebuilds that
+env's model fields from them before the physics step and runs the drawn sensing and control
+items (``scenarios.per_episode``). Model items need ``backend="mjx"``.
+
 Episode bookkeeping: ``info["steps"]`` is the number of control steps taken in the episode.
 Under Brax's ``EpisodeWrapper`` (detected by the ``episode_metrics`` key it adds to ``info``)
 the wrapper counts steps and truncates, so the env only reads the count; used on its own the
@@ -124,6 +129,7 @@ class ScorpionNav(brax_base.Env):
         config: EnvConfig | None = None,
         model_path: str | os.PathLike | None = None,
         scenario: scenarios.Scenario | str | None = None,
+        randomization: scenarios.Randomization | str | None = None,
     ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"backend={backend!r}; expected one of {BACKENDS}")
@@ -137,7 +143,14 @@ class ScorpionNav(brax_base.Env):
                 "C MuJoCo backend (one model for the batch) cannot; use backend='mjx', the "
                 "ReplayEnv, or a world-frame slope (Slope(frame='world'))"
             )
-        self.mj_model = load_model(self.model_path, self.config, self.scenario)
+        self.randomization = _check_randomization(
+            scenarios.get_randomization(randomization), backend, self.config, self.scenario
+        )
+        built = self.scenario
+        if self.randomization is not None and self.randomization.terrain is not None:
+            # compiled at the top of the drawn range; each episode scales it to its draw
+            built = scenarios.compose(self.scenario, self.randomization.terrain)
+        self.mj_model = load_model(self.model_path, self.config, built)
         self.substeps = substeps_for(self.mj_model, self.task)
         self._backend = backend
         m = self.mj_model
@@ -187,7 +200,16 @@ class ScorpionNav(brax_base.Env):
         self._neutral_ctrl = np.asarray(
             task.action_to_controls(np.zeros(self.task.action_size), self.task, np)
         )
-        self._scenario_state = (not self.signals.identity) or self.scenario.has_episode_model
+        self.randomizer = (
+            scenarios.EpisodeRandomizer(self.randomization, self.robot, self.task.observation_size)
+            if self.randomization is not None
+            else None
+        )
+        self._scenario_state = (
+            (not self.signals.identity)
+            or self.scenario.has_episode_model
+            or self.randomizer is not None
+        )
 
         if backend == "mjx":
             from scorpion_mjx.envs.physics_mjx import MjxPhysics
@@ -262,27 +284,57 @@ class ScorpionNav(brax_base.Env):
         return qpos[..., a : a + 3], qpos[..., a + 3 : a + 7]
 
     def observe(
-        self, pipeline_state: Any, target_cm: jax.Array, noise_key: jax.Array | None = None
+        self,
+        pipeline_state: Any,
+        target_cm: jax.Array,
+        noise_key: jax.Array | None = None,
+        u: jax.Array | None = None,
     ) -> jax.Array:
-        """The policy's observation: the task's, through the scenario's sensing (if any);
-        noise needs ``noise_key``."""
+        """The policy's observation: the task's, through the scenario's sensing (if any) and
+        the episode's drawn sensing (``u``, with a randomization); noise needs ``noise_key``."""
         pos, quat = self.base_pose(pipeline_state)
-        pos, quat = self.signals.pose(pos, quat, pipeline_state.time, jnp)
+        time = pipeline_state.time
+        pos, quat = self.signals.pose(pos, quat, time, jnp)
+        rnd = self.randomizer if u is not None else None
+        if rnd is not None:
+            pos, quat = rnd.pose(u, pos, quat, time, jnp)
         obs = task.observation(pos, quat, target_cm, self.task, jnp)
         if self.signals.noise_size and noise_key is not None:
             normals = jax.random.normal(noise_key, (self.signals.noise_size,), obs.dtype)
             obs = self.signals.observation(obs, normals, jnp)
+        if rnd is not None and rnd.noise_size and noise_key is not None:
+            key = jax.random.fold_in(noise_key, 7)
+            obs = rnd.observation(u, obs, jax.random.normal(key, (rnd.noise_size,), obs.dtype), jnp)
         return obs
 
-    def _scenario_info(self, xy_cm: Any, yaw: Any, target_cm: Any) -> dict[str, Any]:
-        """The scenario's per-env state at a start: control-path carry, episode fields."""
+    def _scenario_info(
+        self, xy_cm: Any, yaw: Any, target_cm: Any, key: jax.Array | None = None
+    ) -> dict[str, Any]:
+        """The scenario's per-env state at a start: control-path carry, episode fields, and
+        with a randomization the episode's uniforms (drawn from ``key``) and their carry."""
         dtype = jnp.zeros(()).dtype
-        carry = self.signals.init(jnp.asarray(self._neutral_ctrl, dtype), jnp)
+        neutral = jnp.asarray(self._neutral_ctrl, dtype)
+        carry = self.signals.init(neutral, jnp)
         model: dict[str, Any] = {}
         if self.scenario.has_episode_model:
             start = scenarios.EpisodeStart(yaw=yaw, xy_cm=xy_cm, target_cm=target_cm)
             model = scenarios.episode_updates(self.physics.model, self.scenario, start, self.robot)
-        return {"carry": carry, "model": model}
+        info = {"carry": carry, "model": model}
+        if self.randomizer is not None:
+            if key is None:
+                raise ValueError("a randomized env needs a key for the episode's draw")
+            info["u"] = self.randomizer.draw(key).astype(dtype)
+            info["random_carry"] = self.randomizer.init(neutral, jnp)
+        return info
+
+    def episode_model_updates(self, scenario_info: dict[str, Any]) -> dict[str, Any]:
+        """The model fields one env steps with: the episode's draw (a randomization's model
+        items, rebuilt from its uniforms), then the scenario's start-dependent fields."""
+        updates: dict[str, Any] = {}
+        if self.randomizer is not None and self.randomization.edits_model:
+            updates.update(self.randomizer.model_updates(self.physics.model, scenario_info["u"]))
+        updates.update(scenario_info["model"])
+        return updates
 
     def start_qpos(self, xy_cm: Any, yaw: Any) -> jax.Array:
         """The home pose (legs' loops closed) with only the base moved to xy_cm and turned.
@@ -342,13 +394,16 @@ class ScorpionNav(brax_base.Env):
             "steps": zero,
             "truncation": zero,
         }
-        noise_key = None
+        noise_key, u = None, None
         if self._scenario_state:
-            info[SCENARIO_KEY] = self._scenario_info(xy_cm, yaw, target_cm)
+            info[SCENARIO_KEY] = self._scenario_info(
+                xy_cm, yaw, target_cm, jax.random.fold_in(rng, 3)
+            )
             noise_key = jax.random.fold_in(rng, 1)
+            u = info[SCENARIO_KEY].get("u")
         return State(
             pipeline_state=pipeline_state,
-            obs=self.observe(pipeline_state, target_cm, noise_key),
+            obs=self.observe(pipeline_state, target_cm, noise_key, u),
             reward=zero,
             done=zero,
             metrics=self._metrics(pipeline_state, target_cm),
@@ -393,8 +448,10 @@ class ScorpionNav(brax_base.Env):
             jnp.asarray(target_cm, state.info["target_cm"].dtype), state.info["target_cm"].shape
         )
         info = dict(state.info, target_cm=target)
-        key = jax.random.fold_in(info["rng"], 2) if self.signals.noise_size else None
-        return state.replace(obs=self.observe(state.pipeline_state, target, key), info=info)
+        noisy = self.signals.noise_size or (self.randomizer and self.randomizer.noise_size)
+        key = jax.random.fold_in(info["rng"], 2) if noisy else None
+        u = info.get(SCENARIO_KEY, {}).get("u")
+        return state.replace(obs=self.observe(state.pipeline_state, target, key, u), info=info)
 
     def step(self, state: State, action: jax.Array) -> State:
         cfg = self.task
@@ -409,11 +466,17 @@ class ScorpionNav(brax_base.Env):
         if scenario is None:
             ps = self.physics.step(state.pipeline_state, self._full_ctrl(policy_ctrl))
         else:
+            scenario = dict(scenario)
+            if self.randomizer is not None:  # latency first: it delays the command as sent
+                scenario["random_carry"], policy_ctrl = self.randomizer.controls(
+                    scenario["random_carry"], scenario["u"], policy_ctrl, self.dt, jnp
+                )
             carry, policy_ctrl = self.signals.controls(scenario["carry"], policy_ctrl, self.dt, jnp)
-            scenario = {"carry": carry, "model": scenario["model"]}
+            scenario["carry"] = carry
             ctrl = self._full_ctrl(policy_ctrl)
-            if scenario["model"]:
-                ps = self.physics.step(state.pipeline_state, ctrl, scenario["model"])
+            updates = self.episode_model_updates(scenario)
+            if updates:
+                ps = self.physics.step(state.pipeline_state, ctrl, updates)
             else:
                 ps = self.physics.step(state.pipeline_state, ctrl)
 
@@ -429,7 +492,9 @@ class ScorpionNav(brax_base.Env):
         ps = self.physics.where(invalid, fresh, ps)
         noise_key = None
         if scenario is not None:
-            restart = self._scenario_info(fresh_xy, fresh_yaw, info["target_cm"])
+            restart = self._scenario_info(
+                fresh_xy, fresh_yaw, info["target_cm"], jax.random.fold_in(key, 3)
+            )
             info[SCENARIO_KEY] = jax.tree_util.tree_map(
                 lambda f, x: jnp.where(invalid, f, x), restart, scenario
             )
@@ -463,7 +528,9 @@ class ScorpionNav(brax_base.Env):
         )
         return state.replace(
             pipeline_state=ps,
-            obs=self.observe(ps, target, noise_key),
+            obs=self.observe(
+                ps, target, noise_key, None if scenario is None else info[SCENARIO_KEY].get("u")
+            ),
             reward=reward.astype(dtype),
             done=done.astype(dtype),
             metrics=metrics,
@@ -477,9 +544,47 @@ def make_env(
     config: EnvConfig | None = None,
     model_path: str | os.PathLike | None = None,
     scenario: scenarios.Scenario | str | None = None,
+    randomization: scenarios.Randomization | str | None = None,
 ) -> ScorpionNav:
     """The waypoint environment on the ``mjx`` (pure JAX) or ``mujoco`` (C, CPU) backend,
-    optionally under a scenario (``scorpion_mjx.scenarios``) applied to every env."""
+    optionally under a scenario (``scorpion_mjx.scenarios``) applied to every env and a
+    randomization (``scenarios.RANDOMIZATIONS``) drawn per episode."""
     return ScorpionNav(
-        backend=backend, task_config=task, config=config, model_path=model_path, scenario=scenario
+        backend=backend,
+        task_config=task,
+        config=config,
+        model_path=model_path,
+        scenario=scenario,
+        randomization=randomization,
     )
+
+
+def _check_randomization(
+    r: scenarios.Randomization | None,
+    backend: str,
+    config: EnvConfig,
+    scenario: scenarios.Scenario,
+) -> scenarios.Randomization | None:
+    """``r`` if this env can draw it per episode, else a ValueError saying why not."""
+    if r is None:
+        return None
+    if r.edits_model and backend != "mjx":
+        fields = ", ".join(i.scenario.name for i in r.model_items)
+        raise ValueError(
+            f"randomization {r.name!r} draws model fields per episode ({fields}), which need "
+            "per-env models: use backend='mjx' (the C MuJoCo backend steps one model for the "
+            "batch); the 'sensing' randomization runs on either backend"
+        )
+    if r.terrain is not None:
+        if backend == "mjx" and config.mjx_impl == "warp":
+            raise ValueError(
+                f"randomization {r.name!r} scales the terrain per env, which MuJoCo Warp cannot "
+                "(it shares hfield_data across the batch): use mjx_impl='jax' or a flat "
+                "randomization ('robust')"
+            )
+        if scenario.terrain() is not None:
+            raise ValueError(
+                f"randomization {r.name!r} brings its own terrain; the scenario "
+                f"{scenario.label()} has one too"
+            )
+    return r

@@ -10,7 +10,10 @@ control steps, ...). The defaults are the severity stated in the scenario table
 - the JAX env on either backend: ``make_env(..., scenario=...)`` (a fixed scenario for all
   envs: the C model is edited before ``mjx.put_model``);
 - per-env domain randomization of the MJX model: :func:`domain_randomize` /
-  :func:`randomization_fn` (Brax's ``ppo.train(randomization_fn=...)``).
+  :func:`randomization_fn` (Brax's ``ppo.train(randomization_fn=...)``, one draw per env for
+  a whole run);
+- per-episode randomization inside the JAX env, by name: ``make_env(randomization="robust")``
+  (:data:`RANDOMIZATIONS`, :mod:`scorpion_mjx.scenarios.per_episode`; what training uses).
 
 Example::
 
@@ -64,6 +67,13 @@ from scorpion_mjx.scenarios.faults import (
     WeakMotor,
 )
 from scorpion_mjx.scenarios.fields import JaxFields, NumpyFields, RobotIndex
+from scorpion_mjx.scenarios.per_episode import (
+    RANDOMIZATIONS,
+    EpisodeRandomizer,
+    Randomization,
+    get_randomization,
+    randomization_names,
+)
 from scorpion_mjx.scenarios.randomize import (
     DEFAULT_RANDOMIZATION,
     Uniform,
@@ -82,6 +92,11 @@ NOMINAL = Scenario()
 
 __all__ = [
     "DEFAULT_RANDOMIZATION",
+    "RANDOMIZATIONS",
+    "EpisodeRandomizer",
+    "Randomization",
+    "get_randomization",
+    "randomization_names",
     "KINDS",
     "NOMINAL",
     "PRESETS",
