@@ -117,6 +117,9 @@ def policy_from_checkpoint(source: str | os.PathLike) -> Policy:
             "source_checkpoint": str(ckpt.path),
             "seed": ckpt.meta.get("seed"),
             "trained_with": ckpt.meta.get("versions"),
+            # checkpoints written before randomized training existed have neither key
+            "randomized": bool((ckpt.meta.get("train") or {}).get("randomization")),
+            "randomization": ckpt.meta.get("randomization"),
         },
     )
 

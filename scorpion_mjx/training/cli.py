@@ -6,6 +6,7 @@ Examples::
     python train.py --preset cpu --seed 3                # ~1 h on 2 CPU cores
     python train.py --preset paper                       # full run on a GPU (MJX backend)
     python train.py --preset fast                        # paper + heading-frame observation
+    python train.py --preset robust                      # fast + scenarios drawn per episode
     python train.py --preset smoke --num-timesteps 200000 --num-envs 32 --run-dir runs/try1
     python train.py --resume runs/smoke-20250101-120000  # continue from its latest checkpoint
     python train.py --export runs/smoke-20250101-120000 --out policy.npz
@@ -56,6 +57,8 @@ HELP = {
     "deterministic_eval": "evaluate the deterministic policy (tanh of the mean)",
     "run_evals": "run Brax's MJX evals at each eval interval (off: checkpoints and training "
     "metrics only)",
+    "randomization": "scenarios drawn afresh every training episode: default, sensing, robust "
+    "or robust_terrain (scorpion_mjx.scenarios.RANDOMIZATIONS; 'none' = nominal)",
     "criterion_check": "check each checkpoint with the paper's protocol (25 starts, C MuJoCo, "
     "the sweep's selection seed) on the host CPU while training goes on",
     "stop_at_criterion": "end the run at the first checkpoint that meets the criterion",

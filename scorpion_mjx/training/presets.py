@@ -45,6 +45,15 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     2: 24 / 25 at 6.39M, 23 / 25 at 12.78M on the selection seed); ``python -m
     scorpion_mjx.evaluation.sweep`` picks.
     ``python train.py`` uses this preset where JAX sees an accelerator.
+``robust`` — ``fast`` (its batch layout, observation and PPO values) with the ``robust``
+    randomization (``scorpion_mjx.scenarios.per_episode``): every training episode draws a
+    floor friction, a slope, a payload, link tolerances, in some episodes a weak motor or a lost
+    foot, observation noise, one step of latency and a yaw drift. The budget,
+    ``ROBUST_BUDGET_ENV_STEPS``, is three times ``fast``'s (60.9M env steps in 93 intervals); a
+    guess, not a measurement: no robust run has been made yet. Each checkpoint is checked
+    against the nominal criterion as the run goes, but the run does not stop there (nominal
+    success says nothing about the scenarios); ``evaluate.py --scenarios all`` on its
+    checkpoints picks (docs/training.md, "Robust training").
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
@@ -90,6 +99,10 @@ class TrainConfig:
     task: dict[str, Any] = field(default_factory=dict)
     #: Overrides of scorpion_mjx.envs.EnvConfig fields.
     env_config: dict[str, Any] = field(default_factory=dict)
+    #: Scenarios drawn afresh for every training episode: a name of
+    #: ``scorpion_mjx.scenarios.RANDOMIZATIONS`` ("default", "sensing", "robust",
+    #: "robust_terrain"); None = the nominal world. Brax's own evals stay nominal.
+    randomization: str | None = None
     # --- run size and batch layout --------------------------------------------------------
     num_timesteps: int = 50_000_000
     num_envs: int = 8192
@@ -244,11 +257,42 @@ class TrainConfig:
             )
         if self.criterion_workers is not None and self.criterion_workers <= 0:
             errs.append("criterion_workers must be positive (or None)")
+        errs.extend(self._randomization_errors())
         if errs:
             raise ValueError("invalid training config:\n  " + "\n  ".join(errs))
 
+    def _randomization_errors(self) -> list[str]:
+        """What is wrong with ``randomization`` for this config (names, backend, env)."""
+        if self.randomization is None:
+            return []
+        from scorpion_mjx.scenarios import ScenarioError, get_randomization
+
+        try:
+            r = get_randomization(self.randomization)
+        except ScenarioError as exc:
+            return [f"randomization: {exc}"]
+        errs = []
+        if self.env != "scorpion":
+            errs.append(f"randomization needs env=scorpion (the scenarios' robot), got {self.env}")
+        elif r.edits_model and self.backend != "mjx":
+            errs.append(
+                f"randomization={r.name!r} draws model fields per episode, which need per-env "
+                f"models: backend=mjx, not {self.backend} (randomization='sensing' runs on both)"
+            )
+        if r.terrain is not None and (self.env_config or {}).get("mjx_impl") != "jax":
+            errs.append(
+                f"randomization={r.name!r} scales the terrain per env, which MuJoCo Warp cannot: "
+                "set --env-config mjx_impl=jax"
+            )
+        return errs
+
 
 _PAPER = TrainConfig(preset="paper")
+
+#: The robust preset's budget: three times the ``fast`` preset's 31 intervals of 655,360 env
+#: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
+#: measured what it needs yet (docs/training.md).
+ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
 
 PRESETS: dict[str, TrainConfig] = {
     # Full run on one GPU (see the module docstring for the numbers behind the layout).
@@ -268,6 +312,21 @@ PRESETS: dict[str, TrainConfig] = {
         run_evals=False,
         criterion_check=True,
         stop_at_criterion=True,
+    ),
+    # The fast preset with the scenarios drawn per episode (module docstring).
+    "robust": _PAPER.replace(
+        preset="robust",
+        task={"observation": "heading_frame"},
+        batch_size=256,
+        num_minibatches=32,
+        randomization="robust",
+        num_timesteps=ROBUST_BUDGET_ENV_STEPS,
+        num_evals=94,
+        run_evals=False,
+        # The nominal criterion is checked as the run goes (a progress signal) but does not
+        # end it: meeting it nominally says nothing about the scenarios.
+        criterion_check=True,
+        stop_at_criterion=False,
     ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(

@@ -75,7 +75,8 @@ def make_task(cfg: TrainConfig):
     return TaskConfig.from_dict({**base, **cfg.task})
 
 
-def make_training_env(cfg: TrainConfig, task: Any) -> Any:
+def make_training_env(cfg: TrainConfig, task: Any, *, nominal: bool = False) -> Any:
+    """The env ``cfg`` trains on; ``nominal`` leaves its randomization out (the eval env)."""
     if cfg.env == "pointmass":
         from scorpion_mjx.training.pointmass import PointMassEnv
 
@@ -92,7 +93,24 @@ def make_training_env(cfg: TrainConfig, task: Any) -> Any:
         # Warp's contact buffer is shared by the batch: size it for the larger of the
         # training and evaluation batches.
         env_cfg = dataclasses.replace(env_cfg, warp_worlds=max(cfg.num_envs, cfg.num_eval_envs))
-    return make_env(backend=cfg.backend, task=task, config=env_cfg, model_path=cfg.model_path)
+    return make_env(
+        backend=cfg.backend,
+        task=task,
+        config=env_cfg,
+        model_path=cfg.model_path,
+        randomization=None if nominal else cfg.randomization,
+    )
+
+
+def randomization_record(cfg: TrainConfig) -> dict[str, Any] | None:
+    """The run's randomization in full (every item's scenario, ranges, share of episodes):
+    config.json and the policy's metadata keep it, so a run can be repeated even if the named
+    definition changes later."""
+    if cfg.randomization is None:
+        return None
+    from scorpion_mjx.scenarios import get_randomization
+
+    return get_randomization(cfg.randomization).describe()
 
 
 def _training_wrap_fn(on_env_steps: Any = None):
@@ -436,6 +454,7 @@ def run_training(
     if cfg.env == "scorpion" and cfg.backend == "mjx":
         impl, why = mjx_impl_choice(cfg)
         record["mjx_impl"] = {"impl": impl, "why": why}
+    record["randomization"] = randomization_record(cfg)
     (run_dir / CONFIG_NAME).write_text(json.dumps(record, indent=2, default=str))
     dev = record["devices"]
     log(f"run dir: {run_dir}")
@@ -453,10 +472,20 @@ def run_training(
         f"{layout['env_steps_per_update']:,} env steps/update, {per_eval:,} per eval; "
         f"target {total_target:,} env steps"
     )
+    if record["randomization"] is not None:
+        log(
+            f"randomization: {cfg.randomization} ({record['randomization']['summary']}), drawn "
+            "per training episode; Brax's evals nominal"
+        )
 
     # --- env and networks ------------------------------------------------------------------
+    eval_env = None
     if env is None:
         env = make_training_env(cfg, task)
+        if cfg.randomization is not None and cfg.run_evals:
+            # Brax's evals measure the nominal task (the paper's); the scenarios' own table is
+            # evaluate.py --scenarios. (Brax would randomize them too under randomization_fn.)
+            eval_env = make_training_env(cfg, task, nominal=True)
     if os.environ.get("SCORPION_MJX_XLA_NOTE") and jax.default_backend() == "gpu":
         log(os.environ["SCORPION_MJX_XLA_NOTE"])
     from scorpion_mjx.envs import warp_warmup
@@ -485,6 +514,7 @@ def run_training(
         "versions": record["versions"],
         "train": cfg.to_dict(),
         "env_steps_per_eval": per_eval,
+        "randomization": record["randomization"],
     }
     ckpt_root = run_dir / CHECKPOINTS_SUBDIR
 
@@ -502,6 +532,8 @@ def run_training(
                 "preset": cfg.preset,
                 "env": cfg.env,
                 "backend": cfg.backend,
+                "randomized": cfg.randomization is not None,
+                "randomization": randomization_record(cfg),
             },
         )
 
@@ -618,6 +650,7 @@ def run_training(
             policy_params_fn=policy_params_fn,
             restore_params=restore_params,
             run_evals=cfg.run_evals,
+            eval_env=eval_env,
         )
         try:
             with timer, compile_log:
