@@ -1,0 +1,264 @@
+"""Randomized training: the ``robust`` preset, per-episode draws in the JAX env, their errors,
+and a tiny randomized PPO run on the CPU (MJX backend) that writes what it was trained on.
+
+The draws are checked against the C MuJoCo side: one env's uniforms turned into concrete
+scenarios (``scenarios_from_uniforms``) and applied to a C model give the same fields the JAX
+env steps with. Only the two tests that compile an MJX step are slow.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from scorpion_mjx import scenarios as sc
+from scorpion_mjx.paths import scene_path
+from scorpion_mjx.training.cli import main
+from scorpion_mjx.training.presets import (
+    PRESETS,
+    ROBUST_BUDGET_ENV_STEPS,
+    TrainConfig,
+    get_preset,
+)
+from scorpion_mjx.training.runner import steps_layout
+
+needs_scene = pytest.mark.skipif(not scene_path().exists(), reason="needs the scorpion scene")
+
+
+# ----------------------------------------------------------------------- config and preset
+def test_robust_preset_is_fast_with_the_scenarios_drawn():
+    fast, robust = get_preset("fast"), get_preset("robust")
+    for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
+        assert getattr(robust, name) == getattr(fast, name), name
+    assert robust.randomization == "robust" and sc.get_randomization("robust").edits_model
+    assert robust.num_timesteps == ROBUST_BUDGET_ENV_STEPS > fast.num_timesteps
+    assert steps_layout(robust)["total_env_steps"] >= ROBUST_BUDGET_ENV_STEPS
+    assert steps_layout(robust)["env_steps_per_eval"] == steps_layout(fast)["env_steps_per_eval"]
+    # the nominal criterion is watched but does not end a robust run
+    assert robust.criterion_check and not robust.stop_at_criterion
+    for n in (1, 2, 4, 8):
+        robust.validate(device_count=n)
+    assert all(PRESETS[p].randomization is None for p in ("paper", "fast", "cpu", "smoke"))
+
+
+def test_config_round_trip_and_command_line_keep_the_randomization(capsys):
+    cfg = get_preset("robust").replace(randomization="sensing", backend="mujoco")
+    cfg.validate()
+    assert TrainConfig.from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg
+    assert main(["--preset", "robust", "--randomization", "none", "--print-config"]) == 0
+    assert json.loads(capsys.readouterr().out)["randomization"] is None
+    assert main(["--preset", "smoke", "--randomization", "sensing", "--print-config"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["randomization"] == "sensing" and out["backend"] == "mujoco"
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"randomization": "nope"}, "unknown randomization 'nope'; expected one of"),
+        ({"backend": "mujoco"}, "draws model fields per episode, which need per-env models"),
+        ({"env": "pointmass"}, "randomization needs env=scorpion"),
+        ({"randomization": "robust_terrain"}, "scales the terrain per env.*mjx_impl=jax"),
+    ],
+)
+def test_bad_randomization_configs_are_explained(changes, message):
+    cfg = get_preset("robust").replace(**changes)
+    with pytest.raises(ValueError, match=message):
+        cfg.validate()
+
+
+def test_bad_randomization_on_the_command_line_exits_2(capsys):
+    assert main(["--preset", "robust", "--backend", "mujoco", "--print-config"]) == 2
+    assert "need per-env models" in capsys.readouterr().err
+    assert main(["--preset", "robust", "--randomization", "rough", "--print-config"]) == 2
+    assert "unknown randomization 'rough'" in capsys.readouterr().err
+    ok = ["--preset", "robust", "--randomization", "robust_terrain", "--print-config"]
+    assert main([*ok, "--env-config", "mjx_impl=jax"]) == 0
+
+
+def test_bad_randomizations_are_refused_by_name():
+    with pytest.raises(sc.ScenarioError, match="sets fields from the episode's start"):
+        sc.Randomization("x", (sc.Uniform(sc.Slope(frame="target"), {"degrees": (0, 5)}),))
+    with pytest.raises(sc.ScenarioError, match="more than one latency"):
+        sc.Randomization("x", (sc.Uniform(sc.ActionLatency()), sc.Uniform(sc.ActionLatency())))
+    with pytest.raises(sc.ScenarioError, match="is empty"):
+        sc.Randomization("x", ())
+    with pytest.raises(sc.ScenarioError, match="unknown randomization"):
+        sc.get_randomization("friction")
+
+
+@needs_scene
+def test_env_refuses_what_it_cannot_draw():
+    from scorpion_mjx.envs import EnvConfig, make_env
+
+    with pytest.raises(ValueError, match="need per-env models: use backend='mjx'"):
+        make_env("mujoco", randomization="default")
+    with pytest.raises(ValueError, match="MuJoCo Warp cannot"):
+        make_env("mjx", randomization="robust_terrain", config=EnvConfig(mjx_impl="warp"))
+    with pytest.raises(ValueError, match="brings its own terrain"):
+        make_env("mjx", randomization="robust_terrain", scenario="rough")
+    with pytest.raises(sc.ScenarioError, match="unknown randomization"):
+        make_env("mjx", randomization="nope")
+
+
+# ------------------------------------------------------------------- per-episode draws
+def _resets(env, keys):
+    import jax
+
+    return jax.jit(jax.vmap(lambda k: env.reset(k, forward=False)))(keys)
+
+
+@needs_scene
+def test_each_env_and_episode_draws_its_own_model_as_the_c_side_builds_it():
+    """Four envs' model fields all differ; env 2's equal a C model built from its uniforms
+    by the NumPy path; another reset of the same env draws another world."""
+    import jax
+
+    from scorpion_mjx.envs import make_env
+
+    env = make_env("mjx", randomization="default")
+    robot = env.robot
+    state = _resets(env, jax.random.split(jax.random.PRNGKey(3), 4))
+    upd = jax.jit(jax.vmap(env.episode_model_updates))(state.info["scenario"])
+    floor = robot.floor_geoms[0]
+    mu = np.asarray(upd["geom_friction"][:, floor, 0])
+    gravity = np.asarray(upd["opt.gravity"])
+    mass = np.asarray(upd["body_mass"][:, robot.base_body])
+    for values in (mu, gravity[:, 0], mass):
+        assert len(np.unique(values)) == 4, values
+    assert np.all((mu >= 0.2) & (mu <= 1.5))
+    np.testing.assert_allclose(np.linalg.norm(gravity, axis=1), 9.81, rtol=1e-5)
+
+    u2 = np.asarray(state.info["scenario"]["u"][2], np.float64)
+    spec = sc.get_randomization("default").items
+    m = sc.load_mj_model(scene_path())
+    sc.apply_to_mj_model(m, sc.scenarios_from_uniforms(spec, u2))
+    for name, c_value in (
+        ("geom_friction", m.geom_friction),
+        ("opt.gravity", m.opt.gravity),
+        ("body_mass", m.body_mass),
+        ("actuator_gainprm", m.actuator_gainprm),
+        ("geom_margin", m.geom_margin),
+    ):
+        np.testing.assert_allclose(np.asarray(upd[name][2]), c_value, rtol=2e-5, atol=1e-6)
+
+    again = _resets(env, jax.random.split(jax.random.PRNGKey(4), 4))
+    assert not np.allclose(again.info["scenario"]["u"], state.info["scenario"]["u"])
+
+
+@needs_scene
+def test_sensing_draws_act_per_env_like_the_fixed_scenarios():
+    """On the C backend (sensing needs no per-env model): an env whose coin gave it latency
+    and a drawn yaw drift steps and observes exactly as the fixed ``ActionLatency +
+    YawDrift(deg_per_s=drawn)`` scenario; one without latency as ``YawDrift`` alone."""
+    import jax
+    import jax.numpy as jnp
+
+    from scorpion_mjx.envs import make_env
+
+    r = sc.Randomization(
+        "test",
+        (
+            sc.Uniform(sc.ActionLatency(steps=1), probability=0.5),
+            sc.Uniform(sc.YawDrift(), {"deg_per_s": (-5.0, 5.0)}),
+        ),
+    )
+    env = make_env("mujoco", randomization=r)
+    keys = jax.random.split(jax.random.PRNGKey(0), 8)
+    actions = jnp.array([[1.0, 1.0, 0.5], [1.0, -1.0, -0.5], [0.5, 1.0, 0.0]])
+
+    def run(e, ks):
+        s = jax.jit(jax.vmap(e.reset))(ks)
+        step = jax.jit(jax.vmap(e.step))
+        for a in actions:
+            s = step(s, jnp.tile(a, (ks.shape[0], 1)))
+        return s
+
+    state = run(env, keys)
+    u = np.asarray(state.info["scenario"]["u"])
+    late = u[:, 0] < 0.5
+    assert late.any() and (~late).any()
+    for i in (int(np.argmax(late)), int(np.argmax(~late))):
+        drift = sc.YawDrift(deg_per_s=float(-5.0 + u[i, 1] * 10.0))
+        fixed = make_env("mujoco", scenario=sc.ActionLatency(steps=1) + drift if late[i] else drift)
+        ref = run(fixed, keys[i : i + 1])
+        np.testing.assert_allclose(
+            state.pipeline_state.qpos[i], ref.pipeline_state.qpos[0], rtol=1e-5, atol=1e-6
+        )
+        np.testing.assert_allclose(state.obs[i], ref.obs[0], rtol=1e-5, atol=1e-6)
+    # and the latency mattered: the late env's first motion differs from an on-time one's
+    on_time = make_env("mujoco", scenario=sc.YawDrift(deg_per_s=0.0))
+    i = int(np.argmax(late))
+    assert not np.allclose(
+        state.pipeline_state.qpos[i], run(on_time, keys[i : i + 1]).pipeline_state.qpos[0]
+    )
+
+
+# ------------------------------------------------------------------------------- slow
+@needs_scene
+@pytest.mark.slow
+def test_training_wrapper_steps_per_env_models_and_redraws_at_episode_end():
+    """Through the training wrappers: four envs step four worlds (their base mass, friction
+    and gravity differ), stay finite, keep their draw inside an episode and get a new one
+    when it ends (episodes of 2 steps here)."""
+    import jax
+    import jax.numpy as jnp
+
+    from scorpion_mjx.envs import make_env
+    from scorpion_mjx.training.runner import _training_wrap_fn
+
+    env = make_env("mjx", randomization="robust")
+    wrapped = _training_wrap_fn()(env, episode_length=2)
+    state = jax.jit(wrapped.reset)(jax.random.split(jax.random.PRNGKey(0), 4))
+    step = jax.jit(wrapped.step)
+    action = jnp.tile(jnp.array([1.0, -1.0, 0.3]), (4, 1))
+    u0 = np.asarray(state.info["scenario"]["u"])
+    state = step(state, action)
+    np.testing.assert_array_equal(np.asarray(state.info["scenario"]["u"]), u0)
+    state = step(state, action)  # the episodes end here: each env draws again
+    u1 = np.asarray(state.info["scenario"]["u"])
+    assert np.all(np.any(u1 != u0, axis=1))
+    upd = jax.vmap(env.episode_model_updates)(state.info["scenario"])
+    assert len(np.unique(np.asarray(upd["body_mass"][:, env.robot.base_body]))) == 4
+    assert len(np.unique(np.asarray(upd["opt.gravity"][:, 2]))) == 4
+    assert np.all(np.isfinite(np.asarray(state.pipeline_state.qpos)))
+    assert np.all(np.isfinite(np.asarray(state.obs)))
+
+
+@needs_scene
+@pytest.mark.slow
+def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path):
+    """The robust preset's wiring end to end on the CPU: PPO through the randomized MJX env
+    (4 envs, 80 env steps), a checkpoint, policy.npz whose metadata says it was trained
+    randomized, config.json with every item of the randomization."""
+    from scorpion_mjx.policy import Policy
+    from scorpion_mjx.training.runner import run_training
+
+    cfg = dataclasses.replace(
+        get_preset("robust"),
+        num_envs=4,
+        batch_size=4,
+        num_minibatches=2,
+        unroll_length=5,
+        num_timesteps=80,
+        num_evals=2,
+        criterion_check=False,
+        evaluate=False,
+        compile_cache="off",
+        progress_every_s=None,
+        runs_root=str(tmp_path),
+    )
+    result = run_training(cfg, run_dir=tmp_path / "run")
+    assert result.env_steps == 80 and result.policy_path is not None
+    record = json.loads((tmp_path / "run" / "config.json").read_text())
+    assert record["train"]["randomization"] == "robust"
+    items = record["randomization"]["items"]
+    assert record["randomization"]["per"] == "episode"
+    assert len(items) == len(sc.get_randomization("robust").items)
+    assert items[0]["scenario"].startswith("friction(") and items[0]["ranges"] == {"mu": [0.2, 1.5]}
+    meta = Policy.load(result.policy_path).metadata
+    assert meta["randomized"] is True and meta["randomization"]["name"] == "robust"
+    assert meta["preset"] == "robust"
