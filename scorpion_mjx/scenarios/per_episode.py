@@ -69,20 +69,21 @@ class Randomization:
     def __post_init__(self) -> None:
         if not self.items:
             raise ScenarioError(f"randomization {self.name!r} is empty")
-        kinds = [item.scenario.name for item in self.items]
-        terrains = [item for item in self.items if item.scenario.terrain() is not None]
-        if len(terrains) > 1:
-            raise ScenarioError(f"randomization {self.name!r}: more than one terrain")
         for item in self.items:
-            s = item.scenario
             if not isinstance(item, Uniform):
                 raise ScenarioError(f"randomization {self.name!r}: {item!r} is not a Uniform")
+            s = item.scenario
             if s.has_episode_model:
                 raise ScenarioError(
                     f"randomization {self.name!r}: {s.label()} sets fields from the episode's "
                     "start, which a per-episode draw cannot combine with; use a world-frame "
                     "slope with a random azimuth (Slope(frame='world'))"
                 )
+        kinds = [item.scenario.name for item in self.items]
+        if sum(item.scenario.terrain() is not None for item in self.items) > 1:
+            raise ScenarioError(f"randomization {self.name!r}: more than one terrain")
+        for item in self.items:
+            s = item.scenario
             if _touches_signals(s) and kinds.count(s.name) > 1:
                 raise ScenarioError(
                     f"randomization {self.name!r}: more than one {s.name} item (its control "

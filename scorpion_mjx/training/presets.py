@@ -1,4 +1,5 @@
-"""Training configurations: one dataclass, four presets (``paper``, ``fast``, ``cpu``, ``smoke``).
+"""Training configurations: one dataclass, five presets (``paper``, ``fast``, ``robust``, ``cpu``,
+``smoke``).
 
 Every field is a command-line option of ``train.py`` (``--num-envs`` for ``num_envs`` ...), so a
 preset is only a starting point.
