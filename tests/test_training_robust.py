@@ -198,9 +198,22 @@ def test_sensing_draws_act_per_env_like_the_fixed_scenarios():
 
 
 # ------------------------------------------------------------------------------- slow
+@pytest.fixture
+def quick_compile():
+    """XLA with most optimizations off for the MJX compiles below: on the 2-core CPU here an
+    MJX reset + step through the training wrappers compiled in 43 s instead of 75 s, and these
+    tests run a handful of steps, so run-time speed does not matter."""
+    import jax
+
+    before = jax.config.values["jax_disable_most_optimizations"]
+    jax.config.update("jax_disable_most_optimizations", True)
+    yield
+    jax.config.update("jax_disable_most_optimizations", before)
+
+
 @needs_scene
 @pytest.mark.slow
-def test_training_wrapper_steps_per_env_models_and_redraws_at_episode_end():
+def test_training_wrapper_steps_per_env_models_and_redraws_at_episode_end(quick_compile):
     """Through the training wrappers: four envs step four worlds (their base mass, friction
     and gravity differ), stay finite, keep their draw inside an episode and get a new one
     when it ends (episodes of 2 steps here)."""
@@ -230,7 +243,7 @@ def test_training_wrapper_steps_per_env_models_and_redraws_at_episode_end():
 
 @needs_scene
 @pytest.mark.slow
-def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path):
+def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path, quick_compile):
     """The robust preset's wiring end to end on the CPU: PPO through the randomized MJX env
     (4 envs, 80 env steps), a checkpoint, policy.npz whose metadata says it was trained
     randomized, config.json with every item of the randomization."""

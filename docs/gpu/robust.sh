@@ -41,14 +41,15 @@ EOF
 save_run() { mkdir -p "$R/runs" && rm -rf "$R/runs/$(basename "$RUN")" && cp -r "$RUN" "$R/runs/"; pack; }
 
 if ! finished >> "$R/chain.log" 2>&1; then
+  # the wall budget leaves 75 s for the last criterion check to finish and the export
   budget=$(( $(left) - 20 ))
   if [ -d "$RUN/checkpoints" ]; then
     warm robust
-    step robust-train "$budget" python train.py --resume "$RUN" --max-wall-s $(( budget - 15 ))
+    step robust-train "$budget" python train.py --resume "$RUN" --max-wall-s $(( budget - 75 ))
   else
     cold robust
     step robust-train "$budget" python train.py --preset robust --seed "$SEED" --run-dir "$RUN" \
-      --max-wall-s $(( budget - 15 ))
+      --max-wall-s $(( budget - 75 ))
   fi
   save_run
   finished >> "$R/chain.log" 2>&1 || log "run not finished: call again within 30 s to continue it"
