@@ -13,6 +13,7 @@ import json
 
 import numpy as np
 import pytest
+from markers import needs_warp
 
 from scorpion_mjx import scenarios as sc
 from scorpion_mjx.paths import scene_path
@@ -275,3 +276,48 @@ def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path, quick_co
     meta = Policy.load(result.policy_path).metadata
     assert meta["randomized"] is True and meta["randomization"]["name"] == "robust"
     assert meta["preset"] == "robust"
+
+
+@needs_scene
+@needs_warp
+@pytest.mark.slow
+def test_mujoco_warp_steps_each_envs_own_drawn_fields(quick_compile):
+    """The robust preset runs on MuJoCo Warp on a GPU: four envs on 15 deg slopes of four
+    drawn directions, 10 control steps standing still, on Warp (CPU build) and on the JAX
+    implementation. If Warp ignored the per-env fields (or used one env's for all), its run
+    would be closer to its nominal run than to the JAX run of the same draws; it is not."""
+    import jax
+    import jax.numpy as jnp
+
+    from scorpion_mjx.envs import EnvConfig, make_env
+    from scorpion_mjx.training.runner import _training_wrap_fn
+
+    steep = sc.Randomization(
+        "steep",
+        (
+            sc.Uniform(
+                sc.Slope(frame="world"), {"degrees": (14.9, 15.0), "azimuth_deg": (-180.0, 180.0)}
+            ),
+        ),
+    )
+
+    def base_after(impl, randomization):
+        cfg = EnvConfig(mjx_impl=impl, warp_worlds=4) if impl == "warp" else EnvConfig()
+        env = make_env("mjx", randomization=randomization, config=cfg)
+        wrapped = _training_wrap_fn()(env, episode_length=500)
+        state = jax.jit(wrapped.reset)(jax.random.split(jax.random.PRNGKey(0), 4))
+        step = jax.jit(wrapped.step)
+        for _ in range(10):
+            state = step(state, jnp.zeros((4, 3)))
+        qpos = np.asarray(state.pipeline_state.qpos)
+        assert np.all(np.isfinite(qpos))
+        return qpos[:, :3]
+
+    warp, warp_nominal, jax_run = (
+        base_after("warp", steep),
+        base_after("warp", None),
+        base_after("jax", steep),
+    )
+    to_jax = np.abs(warp - jax_run).max(axis=1)
+    to_nominal = np.abs(warp - warp_nominal).max(axis=1)
+    assert np.all(to_jax < to_nominal), (to_jax, to_nominal)

@@ -247,7 +247,7 @@ RANDOMIZATIONS: dict[str, Randomization] = {
         Randomization(
             "robust",
             DEFAULT_RANDOMIZATION + SENSING_RANDOMIZATION,
-            "default + sensing, on the flat floor (runs on MuJoCo Warp)",
+            "default + sensing, on the flat floor (fields MuJoCo Warp batches per env)",
         ),
         Randomization(
             "robust_terrain",
