@@ -105,6 +105,19 @@ def test_env_refuses_what_it_cannot_draw():
         make_env("mjx", randomization="nope")
 
 
+@needs_scene
+def test_training_env_is_randomized_and_the_eval_env_nominal():
+    from scorpion_mjx.training.runner import make_task, make_training_env, randomization_record
+
+    cfg = get_preset("robust").replace(env_config={"mjx_impl": "jax"})
+    task = make_task(cfg)
+    assert make_training_env(cfg, task).randomization.name == "robust"
+    assert make_training_env(cfg, task, nominal=True).randomization is None
+    record = randomization_record(cfg)
+    assert record["per"] == "episode" and record["name"] == "robust"
+    assert randomization_record(get_preset("fast")) is None
+
+
 # ------------------------------------------------------------------- per-episode draws
 def _resets(env, keys):
     import jax
