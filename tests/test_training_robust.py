@@ -80,6 +80,17 @@ def test_bad_randomization_on_the_command_line_exits_2(capsys):
     assert main([*ok, "--env-config", "mjx_impl=jax"]) == 0
 
 
+def test_randomization_cost_bench_refuses_bad_input(capsys):
+    from scorpion_mjx.bench import randomization_cost
+
+    with pytest.raises(SystemExit) as exc:
+        randomization_cost.main(["--randomization", "nope"])
+    assert exc.value.code == 2 and "unknown randomization 'nope'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        randomization_cost.main(["--num-envs", "0"])
+    assert "must be >= 1" in capsys.readouterr().err
+
+
 def test_bad_randomizations_are_refused_by_name():
     with pytest.raises(sc.ScenarioError, match="sets fields from the episode's start"):
         sc.Randomization("x", (sc.Uniform(sc.Slope(frame="target"), {"degrees": (0, 5)}),))
