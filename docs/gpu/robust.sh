@@ -74,8 +74,10 @@ if finished >> "$R/chain.log" 2>&1 || [ "${TABLE:-0}" = 1 ]; then
   fi
 fi
 # what the per-episode draws cost per env step on this GPU (MuJoCo Warp, the preset's batch)
-if [ ! -f "$R/randomization-cost.json" ] && finished > /dev/null 2>&1; then
+COST=runs/robust-randomization-cost.json
+if [ ! -f "$COST" ] && finished > /dev/null 2>&1; then
   step randomization-cost 240 python -m scorpion_mjx.bench.randomization_cost --num-envs 8192 \
-    --mjx-impl warp --steps 50 --out "$R/randomization-cost.json"
+    --mjx-impl warp --steps 50 --out "$COST"
 fi
+[ -f "$COST" ] && cp "$COST" "$R/"
 log done; pack
