@@ -160,7 +160,20 @@ def simulate_mujoco(
     term: list[int | None] = [None] * n
     stats: list[dict[str, Any]] = [{} for _ in range(n)]
     bar = tqdm(total=n, desc=desc, disable=not progress, unit="run", leave=False)
-    extra = (engine, scenario, bullet_settings)
+
+    def run_args(i: int) -> tuple:
+        """_replay_run's arguments for start ``i`` (the same in-process and in a worker)."""
+        return (
+            model_path,
+            cfg,
+            controller,
+            starts_xy_cm[i],
+            float(starts_yaw[i]),
+            targets_cm,
+            engine,
+            scenario,
+            bullet_settings,
+        )
 
     def store(i: int, result: tuple) -> None:
         xy[i], yaw[i], dist[i], term[i], stats[i] = result
@@ -169,18 +182,7 @@ def simulate_mujoco(
     try:
         if workers == 1:
             for i in range(n):
-                store(
-                    i,
-                    _replay_run(
-                        model_path,
-                        cfg,
-                        controller,
-                        starts_xy_cm[i],
-                        float(starts_yaw[i]),
-                        targets_cm,
-                        *extra,
-                    ),
-                )
+                store(i, _replay_run(*run_args(i)))
         else:
             import contextlib
             import multiprocessing
@@ -193,19 +195,7 @@ def simulate_mujoco(
             else:
                 pool_cm = contextlib.nullcontext(executor)
             with pool_cm as pool:
-                futures = {
-                    pool.submit(
-                        _replay_run,
-                        model_path,
-                        cfg,
-                        controller,
-                        starts_xy_cm[i],
-                        float(starts_yaw[i]),
-                        targets_cm,
-                        *extra,
-                    ): i
-                    for i in range(n)
-                }
+                futures = {pool.submit(_replay_run, *run_args(i)): i for i in range(n)}
                 for f in as_completed(futures):
                     store(futures[f], f.result())
     finally:
