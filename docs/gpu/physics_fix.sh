@@ -10,7 +10,8 @@ source docs/gpu/lib.sh
 mkdir -p /tmp/old && cp .gpuwB/old/*.xml /tmp/old/ 2>/dev/null
 step bench-new 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 --threads all \
   --case-timeout 110 --time-budget 120 --note "committed model (2026-12-17 physics change)" --out "$R/bench-new.json"
-[ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
+# OLD=0 skips the before/after benchmark (130 s of device time)
+[ "${OLD:-1}" = 1 ] && [ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
   --threads all --model /tmp/old/scene.xml --case-timeout 110 --time-budget 120 \
   --note "model before the 2026-12-17 physics change, same machine" --out "$R/bench-old.json"
 step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 16384 --env-steps 1048576 \

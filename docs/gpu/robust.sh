@@ -55,6 +55,8 @@ if ! finished >> "$R/chain.log" 2>&1; then
   finished >> "$R/chain.log" 2>&1 || log "run not finished: call again within 30 s to continue it"
 fi
 
+# TRAIN_ONLY=1: train (or continue) and stop; the table and the cost benchmark run elsewhere
+[ "${TRAIN_ONLY:-0}" = 1 ] && { log "done (TRAIN_ONLY)"; pack; exit 0; }
 if finished >> "$R/chain.log" 2>&1 || [ "${TABLE:-0}" = 1 ]; then
   if [ -f "$RUN/policy.npz" ]; then
     step scenarios-mujoco "$(left)" python evaluate.py --scenarios all \
