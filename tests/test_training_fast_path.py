@@ -213,6 +213,76 @@ def test_criterion_spec_rejects_bad_values():
         CriterionSpec(steps=0)
 
 
+def _fake_random_starts(converged_by_seed, calls):
+    def random_starts(engine, model_path, task_config, policy, *, runs, seed, **kw):
+        calls.append(seed)
+        c = converged_by_seed[seed]
+        return {"converged": c, "runs": runs, "mean_final_error_cm": 1.0,
+                "invalid_physics_runs": 0}, None  # fmt: skip
+
+    return random_starts
+
+
+@pytest.mark.parametrize(
+    "converged, expect_hit, expect_calls",
+    [
+        ({5: 2, 7: 2, 8: 2}, True, [5, 7, 8]),  # passes all three
+        ({5: 2, 7: 0, 8: 2}, False, [5, 7]),  # a confirm seed fails: no hit, later ones not run
+        ({5: 0, 7: 2, 8: 2}, False, [5]),  # the selection seed fails: no confirm run at all
+    ],
+)
+def test_confirm_seeds_must_pass_too(monkeypatch, tmp_path, converged, expect_hit, expect_calls):
+    from scorpion_mjx.evaluation import protocols
+    from scorpion_mjx.task import TaskConfig
+    from scorpion_mjx.training.criterion import CriterionSpec, CriterionWatcher, load_results
+
+    calls = []
+    monkeypatch.setattr(protocols, "random_starts", _fake_random_starts(converged, calls))
+    cfg = TaskConfig(observation="heading_frame")
+    spec = CriterionSpec(criterion=2, runs=2, steps=10, seed=5, confirm_seeds=(7, 8))
+    lines = []
+    watcher = CriterionWatcher(
+        tmp_path, cfg, lambda params, step: _SavableController(cfg), spec=spec, workers=1,
+        log=lines.append,
+    )  # fmt: skip
+    try:
+        watcher.offer(100, None, process_s=1.0)
+        assert watcher.wait_idle(timeout=60)
+    finally:
+        watcher.close()
+    assert watcher.error is None
+    assert calls == expect_calls
+    assert (watcher.hit is not None) == expect_hit
+    entry = load_results(tmp_path)["checks"][0]
+    assert entry["met"] == expect_hit
+    assert [c["seed"] for c in entry["confirm"]] == expect_calls[1:]
+    assert ("criterion met" in lines[-1]) == expect_hit
+
+
+def test_confirm_seeds_never_touch_the_unseen_report_seeds():
+    from scorpion_mjx.training.criterion import CriterionSpec
+    from scorpion_mjx.training.presets import get_preset
+
+    for bad in ((2,), (4, 3), (1,)):  # report seeds 2 and 3, the selection seed 1
+        with pytest.raises(ValueError, match="must differ"):
+            CriterionSpec(confirm_seeds=bad)
+    with pytest.raises(ValueError, match="repeat"):
+        CriterionSpec(confirm_seeds=(4, 4))
+    fast = get_preset("fast")
+    with pytest.raises(ValueError, match="criterion_confirm_seeds: confirm seeds"):
+        fast.replace(criterion_confirm_seeds=(3,)).validate()
+    with pytest.raises(ValueError, match="needs criterion_check"):
+        get_preset("smoke").replace(criterion_confirm_seeds=(4,)).validate()
+    fast.replace(criterion_confirm_seeds=(4, 5)).validate()
+
+
+def test_confirm_seeds_from_the_command_line():
+    from scorpion_mjx.training.cli import build_parser, config_from_args
+
+    args = build_parser().parse_args(["--preset", "fast", "--criterion-confirm-seeds", "4,5"])
+    assert config_from_args(args).criterion_confirm_seeds == (4, 5)
+
+
 def test_stop_at_criterion_needs_the_check():
     from scorpion_mjx.training.presets import get_preset
 

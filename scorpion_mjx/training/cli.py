@@ -64,6 +64,8 @@ HELP = {
     "stop_at_criterion": "end the run at the first checkpoint that meets the criterion",
     "criterion_workers": "worker processes of the criterion check ('none' = half the cores, "
     "at most 8)",
+    "criterion_confirm_seeds": "further start seeds a checkpoint must pass too before it counts "
+    "as meeting the criterion, comma-separated (never the report seeds 2, 3; '' = none)",
     "compile_cache": "JAX persistent compilation cache: auto (~/.cache/scorpion_mjx/jax), off, "
     "or a directory",
     "policy_hidden_sizes": "policy MLP hidden sizes, comma-separated (paper: 128,64)",

@@ -68,6 +68,12 @@ class CriterionSpec:
     seed: int | None = None
     margin_cm: float = 5.0
     window_s: float = 10.0
+    #: Further start seeds a checkpoint must also pass before it counts as a hit (checked only
+    #: once it passes the selection seed). The first checkpoint to pass one seed is often one
+    #: that only just passes: on one H200 (2026-12-17) two of three such picks failed the
+    #: unseen report seeds. Must differ from the selection seed and from the report seeds,
+    #: which stay unseen.
+    confirm_seeds: tuple[int, ...] = ()
 
     def resolved_seed(self) -> int:
         if self.seed is not None:
@@ -81,6 +87,18 @@ class CriterionSpec:
             raise ValueError(f"criterion {self.criterion} must be in 1..runs ({self.runs})")
         if self.steps <= 0:
             raise ValueError(f"steps must be positive, got {self.steps}")
+        from scorpion_mjx.evaluation.selection import REPORT_SEEDS
+
+        seeds = [int(s) for s in self.confirm_seeds]
+        bad = sorted({s for s in seeds if s in REPORT_SEEDS or s == self.resolved_seed()})
+        if bad:
+            raise ValueError(
+                f"confirm seeds {bad} must differ from the selection seed "
+                f"({self.resolved_seed()}) and the report seeds {tuple(REPORT_SEEDS)}, which "
+                "must stay unseen"
+            )
+        if len(set(seeds)) != len(seeds):
+            raise ValueError(f"confirm seeds repeat: {seeds}")
 
 
 def default_workers() -> int:
@@ -207,20 +225,40 @@ class CriterionWatcher:
         path = self.dir / f"policy_{step:012d}.npz"
         policy.save(path)
         spec = self.spec
-        result, _ = protocols.random_starts(
-            "mujoco",
-            self.model_path,
-            self.task_config,
-            policy,
-            runs=spec.runs,
-            steps=spec.steps,
-            seed=self.seed,
-            margin_cm=spec.margin_cm,
-            window_s=spec.window_s,
-            progress=False,
-            workers=self.workers,
-            executor=self._pool,
-        )
+
+        def run(seed: int) -> dict[str, Any]:
+            result, _ = protocols.random_starts(
+                "mujoco",
+                self.model_path,
+                self.task_config,
+                policy,
+                runs=spec.runs,
+                steps=spec.steps,
+                seed=seed,
+                margin_cm=spec.margin_cm,
+                window_s=spec.window_s,
+                progress=False,
+                workers=self.workers,
+                executor=self._pool,
+            )
+            return result
+
+        result = run(self.seed)
+        met = int(result["converged"]) >= spec.criterion
+        confirm = []
+        for seed in spec.confirm_seeds if met else ():
+            other = run(int(seed))
+            confirm.append(
+                {
+                    "seed": int(seed),
+                    "converged": int(other["converged"]),
+                    "mean_final_error_cm": other["mean_final_error_cm"],
+                    "invalid_physics_runs": int(other["invalid_physics_runs"]),
+                }
+            )
+            if confirm[-1]["converged"] < spec.criterion:
+                met = False
+                break
         entry = {
             "step": step,
             "process_s": process_s,
@@ -228,12 +266,13 @@ class CriterionWatcher:
             "runs": int(result["runs"]),
             "mean_final_error_cm": result["mean_final_error_cm"],
             "invalid_physics_runs": int(result["invalid_physics_runs"]),
+            "confirm": confirm,
+            "met": met,
             "check_s": time.monotonic() - t0,
             "checked_at_process_s": process_age_s(),
             "policy": str(path),
             "select": summarize_report(result),
         }
-        met = entry["converged"] >= spec.criterion
         with self._cv:
             self.results.append(entry)
             if met and (self.hit is None or step < self.hit["step"]):
@@ -241,7 +280,9 @@ class CriterionWatcher:
         self._write()
         self._log(
             f"[criterion] step {step:,}: {entry['converged']}/{entry['runs']} converged on seed "
-            f"{self.seed} (C MuJoCo, {entry['check_s']:.1f}s)"
+            f"{self.seed}"
+            + "".join(f", {c['converged']}/{entry['runs']} on seed {c['seed']}" for c in confirm)
+            + f" (C MuJoCo, {entry['check_s']:.1f}s)"
             + ("  <- criterion met" if met else "")
         )
 

@@ -138,6 +138,9 @@ class TrainConfig:
     stop_at_criterion: bool = False
     #: Worker processes of the criterion check (None = half the usable cores, at most 8).
     criterion_workers: int | None = None
+    #: Further start seeds a checkpoint must also pass (>= criterion of 25) before the run
+    #: counts it as meeting the criterion; never the report seeds (training/criterion.py).
+    criterion_confirm_seeds: tuple[int, ...] = ()
     #: JAX persistent compilation cache: "auto" (``~/.cache/scorpion_mjx/jax``, see
     #: training/compile_cache.py), "off", or a directory.
     compile_cache: str = "auto"
@@ -256,6 +259,15 @@ class TrainConfig:
             errs.append(
                 f"criterion_check needs env=scorpion (the paper's protocol), got {self.env}"
             )
+        if self.criterion_confirm_seeds:
+            if not self.criterion_check:
+                errs.append("criterion_confirm_seeds needs criterion_check (--criterion-check)")
+            from scorpion_mjx.training.criterion import CriterionSpec
+
+            try:
+                CriterionSpec(confirm_seeds=tuple(self.criterion_confirm_seeds))
+            except ValueError as exc:
+                errs.append(f"criterion_confirm_seeds: {exc}")
         if self.criterion_workers is not None and self.criterion_workers <= 0:
             errs.append("criterion_workers must be positive (or None)")
         errs.extend(self._randomization_errors())

@@ -374,7 +374,7 @@ def run_training(
         save_checkpoint,
     )
     from scorpion_mjx.training.compile_log import FIRST_EPOCH_END, TRAINING_START, CompileLog
-    from scorpion_mjx.training.criterion import CriterionWatcher, process_age_s
+    from scorpion_mjx.training.criterion import CriterionSpec, CriterionWatcher, process_age_s
     from scorpion_mjx.training.live_progress import LiveProgress
     from scorpion_mjx.training.progress import CompileTimer, ProgressLogger, plot_learning_curve
 
@@ -541,12 +541,13 @@ def run_training(
     if cfg.criterion_check and proc_id == 0:
         watcher = CriterionWatcher(
             run_dir, task, to_policy, model_path=cfg.model_path, workers=cfg.criterion_workers,
-            log=log,
+            spec=CriterionSpec(confirm_seeds=tuple(cfg.criterion_confirm_seeds)), log=log,
         )  # fmt: skip
         log(
             f"criterion check: each checkpoint, {watcher.spec.runs} random starts x "
-            f"{watcher.spec.steps} steps on seed {watcher.seed} in C MuJoCo, {watcher.workers} "
-            "worker processes"
+            f"{watcher.spec.steps} steps on seed {watcher.seed}"
+            + "".join(f", then seed {s}" for s in watcher.spec.confirm_seeds)
+            + f" in C MuJoCo, {watcher.workers} worker processes"
             + ("; the run stops at the first that meets it" if cfg.stop_at_criterion else "")
         )
     timing_marks: dict[str, float] = {}
