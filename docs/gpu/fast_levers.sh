@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Device call: `python train.py` (fast preset, MuJoCo Warp by itself) from cold caches for the
+# training seeds in SEEDS, with the levers of issue "Fast by default" set by environment:
+#   AUTOTUNE=0|1   XLA's GPU autotuning (SCORPION_MJX_XLA_AUTOTUNE; default 0 = off)
+#   CONFIRM="4"    confirm seeds a checkpoint must pass too (--criterion-confirm-seeds; "" = none)
+#   WORKERS=12     criterion-check worker processes (the host has 16 cores)
+#   WALL=140       --max-wall-s of each run
+# Usage (after call 1, carry .gpuwB): SEEDS="0 1" TOTAL=560 bash docs/gpu/fast_levers.sh
+source docs/gpu/lib.sh
+SEEDS=${SEEDS:-0 1 2}
+AUTOTUNE=${AUTOTUNE:-0}
+CONFIRM=${CONFIRM-4}
+WORKERS=${WORKERS:-12}
+WALL=${WALL:-140}
+for s in $SEEDS; do
+  cold "lever-s$s"
+  SCORPION_MJX_XLA_AUTOTUNE=$AUTOTUNE step "fast-s$s" $(( WALL + 10 )) python train.py --seed "$s" \
+    --runs-root "$R/runs" --name "fast-s$s" --max-wall-s "$WALL" \
+    --criterion-confirm-seeds "$CONFIRM" --criterion-workers "$WORKERS"
+done
+log done; pack
