@@ -184,6 +184,43 @@ def test_an_interrupted_table_resumes_from_its_partial_file(tmp_path, monkeypatc
     assert not partial.exists()
 
 
+def test_a_finished_table_gains_a_column_without_running_the_others(tmp_path, monkeypatch):
+    """``--resume`` reuses a finished table's cells per column: adding a policy column runs
+    only that column; a changed policy file (other SHA-256) or model runs again."""
+    import shutil
+
+    from scorpion_mjx import scenarios
+    from scorpion_mjx.evaluation.runner import default_policy_path
+
+    items = [("nominal", scenarios.Scenario())]
+    partial = tmp_path / st.PARTIAL_NAME
+    kw = dict(engines=["mujoco"], runs=1, steps=5, progress=False, partial_path=partial)
+    first = st.run_table(items, st.make_columns(heading=True, policies=[None]), **kw)
+    st.write_table(first, tmp_path, plot=False)
+    assert not partial.exists()
+
+    calls = []
+    real = st.protocols.random_starts
+    monkeypatch.setattr(
+        st.protocols, "random_starts", lambda *a, **k: calls.append(a[3]) or real(*a, **k)
+    )
+    copy = tmp_path / "robust.npz"
+    shutil.copy(default_policy_path(), copy)
+    cols = st.make_columns(heading=True, policies=[str(default_policy_path()), str(copy)])
+    assert [c.label for c in cols] == ["heading", "scorpion_ppo (shipped)", "robust"]
+    again = st.run_table(items, cols, resume=True, **kw)
+    assert len(calls) == 1  # only the new column ran
+    cells = again["rows"][0]["cells"]["mujoco"]
+    assert cells["heading"] == first["rows"][0]["cells"]["mujoco"]["heading"]
+    assert again["columns"][2]["id"].startswith("sha256:")
+
+    st.write_table(again, tmp_path, plot=False)
+    copy.write_bytes(copy.read_bytes() + b"\0")  # another file under the same name
+    st.run_table(items, cols, resume=True, **kw)
+    assert len(calls) == 2
+    assert st.reusable_cells([tmp_path / "scenario_table.json"], {"protocol": {}}, {}) == {}
+
+
 def test_scenario_file_names_keep_every_part_of_the_spelling():
     from pathlib import Path
 

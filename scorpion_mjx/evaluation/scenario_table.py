@@ -69,7 +69,8 @@ def make_columns(
     cols = [Column("heading", "heading")] if heading else []
     for path in policies or []:
         p = Path(path) if path is not None else default_policy_path()
-        label = p.stem if path is not None else f"{p.stem} (shipped)"
+        shipped = path is None or p.resolve() == default_policy_path().resolve()
+        label = f"{p.stem} (shipped)" if shipped else p.stem
         if any(c.label == label for c in cols):
             label = f"{label} [{len(cols)}]"
         cols.append(Column(label, "policy", str(p)))
@@ -117,8 +118,11 @@ def run_table(
     with ``status`` "unsupported" and the reason, instead of failing the table.
 
     ``partial_path``: after every cell the cells so far are written there (a long table on a
-    busy machine should not be lost to one crash); with ``resume``, the cells a previous call
-    wrote there for the same protocol, model, engines and columns are reused.
+    busy machine should not be lost to one crash); with ``resume``, cells are reused from that
+    file and from a finished table beside it (``scenario_table.json``) where they were made
+    with the same protocol, the same model (its digest, wherever it lies), the same PyBullet
+    settings and the same controller (the policy file's SHA-256, or the heading controller's
+    parameters): a table can be extended by a column or a row without running the rest again.
     """
     from scorpion_mjx.evaluation import runner
     from scorpion_mjx.paths import scene_path
@@ -144,13 +148,21 @@ def run_table(
 
         settings = dataclasses.asdict(bullet_settings or BulletSettings())
     # What a cell's result depends on besides its scenario, engine and column.
+    from scorpion_mjx.paths import model_digest
+
     context = {
         "protocol": protocol,
-        "model_path": str(model_path.resolve()),
-        "columns": [dataclasses.asdict(c) for c in columns],
+        "model_sha256": model_digest(model_path),
         "bullet_settings": settings,
     }
-    done = _load_partial(partial_path, context) if resume else {}
+    column_ids = {col.label: column_id(col, meta) for col, _, _, meta in loaded}
+    done: dict[str, Any] = {}
+    if resume and partial_path is not None:
+        done = reusable_cells(
+            [Path(partial_path), Path(partial_path).parent / f"{TABLE_NAME}.json"],
+            context,
+            column_ids,
+        )
     t_start = time.perf_counter()
     rows = []
     for name, scenario in items:
@@ -192,7 +204,9 @@ def run_table(
                 if partial_path is not None:
                     from scorpion_mjx.evaluation.runner import write_json_atomic
 
-                    write_json_atomic({**context, "cells": done}, partial_path)
+                    write_json_atomic(
+                        {**context, "column_ids": column_ids, "cells": done}, partial_path
+                    )
                 if progress:
                     print(
                         f"  {name:>20} | {engine:>8} | {col.label}: {_cell_text(cells[col.label])}"
@@ -202,8 +216,12 @@ def run_table(
     table = {
         "protocol": protocol,
         "engines": list(engines),
-        "columns": [dataclasses.asdict(c) | {"metadata": d} for c, _, _, d in loaded],
+        "columns": [
+            dataclasses.asdict(c) | {"id": column_ids[c.label], "metadata": d}
+            for c, _, _, d in loaded
+        ],
         "model_path": str(model_path.resolve()),
+        "model_sha256": context["model_sha256"],
         "rows": rows,
         "wall_time_s": time.perf_counter() - t_start,
         "versions": runner._versions(),
@@ -215,19 +233,52 @@ def run_table(
     return table
 
 
-def _load_partial(path: str | os.PathLike | None, context: dict[str, Any]) -> dict[str, Any]:
-    """The cells of a partial table at ``path`` made in the same ``context``, else none."""
+def column_id(col: Column, metadata: dict[str, Any]) -> str:
+    """What a column's cells depend on: the policy file's SHA-256, or for the heading
+    controller the SHA-256 of its parameters and task settings (``metadata``)."""
+    import hashlib
     import json
 
-    if path is None or not Path(path).exists():
-        return {}
-    try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, ValueError):
-        return {}
-    if any(data.get(k) != v for k, v in context.items()):
-        return {}
-    return dict(data.get("cells", {}))
+    if col.kind == "policy" and col.policy_path is not None:
+        return "sha256:" + hashlib.sha256(Path(col.policy_path).read_bytes()).hexdigest()
+    text = json.dumps({"kind": col.kind, "metadata": metadata}, sort_keys=True, default=str)
+    return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def reusable_cells(
+    paths: Sequence[str | os.PathLike], context: dict[str, Any], column_ids: dict[str, str]
+) -> dict[str, Any]:
+    """Cells of earlier tables (partial files or finished tables) at ``paths`` that were made
+    in the same ``context`` (protocol, model digest, PyBullet settings) by a controller with the
+    same :func:`column_id`, keyed ``"row | scenario label | engine | column"``. Files that are
+    missing, unreadable or from another context give none."""
+    import json
+
+    cells: dict[str, Any] = {}
+    for path in paths:
+        try:
+            data = json.loads(Path(path).read_text())
+        except (OSError, ValueError):
+            continue
+        if not isinstance(data, dict) or any(data.get(k) != v for k, v in context.items()):
+            continue
+        if "rows" in data:  # a finished table
+            ids = {c.get("label"): c.get("id") for c in data.get("columns", [])}
+            found = {
+                f"{row['scenario']} | {row['label']} | {engine} | {label}": cell
+                for row in data["rows"]
+                for engine, by_col in row.get("cells", {}).items()
+                for label, cell in by_col.items()
+                if cell.get("status") == "ok"
+            }
+        else:
+            ids = data.get("column_ids", {})
+            found = dict(data.get("cells", {}))
+        for key, cell in found.items():
+            label = key.rsplit(" | ", 1)[-1]
+            if label in column_ids and ids.get(label) == column_ids[label]:
+                cells.setdefault(key, cell)
+    return cells
 
 
 def _unsupported(engine: str, model_path: Path, scenario: Any) -> str | None:
