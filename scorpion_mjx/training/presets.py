@@ -187,7 +187,7 @@ class TrainConfig:
         if unknown:
             raise ValueError(f"unknown TrainConfig keys: {sorted(unknown)}")
         v = dict(values)
-        for k in ("policy_hidden_sizes", "value_hidden_sizes"):
+        for k in ("policy_hidden_sizes", "value_hidden_sizes", "criterion_confirm_seeds"):
             if k in v:
                 v[k] = tuple(int(x) for x in v[k])
         return cls(**v)
