@@ -2,14 +2,15 @@
 # Device call: `python train.py` (fast preset, MuJoCo Warp by itself) from cold caches for the
 # training seeds in SEEDS, with the levers of issue "Fast by default" set by environment:
 #   AUTOTUNE=0|1   XLA's GPU autotuning (SCORPION_MJX_XLA_AUTOTUNE; default 0 = off)
-#   CONFIRM="4"    confirm seeds a checkpoint must pass too (--criterion-confirm-seeds; "" = none)
+#   CONFIRM="4,5"  confirm seeds a checkpoint must pass too (--criterion-confirm-seeds; "" = none);
+#                  one seed (4) would not have rejected either weak pick of 2026-12-17 (docs/results.md)
 #   WORKERS=12     criterion-check worker processes (the host has 16 cores)
 #   WALL=140       --max-wall-s of each run
 # Usage (after call 1, carry .gpuwB): SEEDS="0 1" TOTAL=560 bash docs/gpu/fast_levers.sh
 source docs/gpu/lib.sh
 SEEDS=${SEEDS:-0 1 2}
 AUTOTUNE=${AUTOTUNE:-0}
-CONFIRM=${CONFIRM-4}
+CONFIRM=${CONFIRM-4,5}
 WORKERS=${WORKERS:-12}
 WALL=${WALL:-140}
 for s in $SEEDS; do
