@@ -152,25 +152,34 @@ def test_process_age_counts_from_the_process_start():
     assert 0 < a < process_age_s()
 
 
-def test_criterion_watcher_checks_the_newest_checkpoint_and_finds_the_criterion(tmp_path):
+def _watch_heading(tmp_path, spec, *, workers, steps, timeout):
+    """A CriterionWatcher checking the heading controller, offered ``steps`` (process_s 1, 2,
+    ...) and waited for; returns it (closed) and its log lines."""
     from scorpion_mjx.task import TaskConfig
-    from scorpion_mjx.training.criterion import CriterionSpec, CriterionWatcher, load_results
+    from scorpion_mjx.training.criterion import CriterionWatcher
 
     cfg = TaskConfig(observation="heading_frame")
     lines = []
-    # a short protocol so the test is cheap: 2 starts x 60 s, 1 of 2 must converge
-    spec = CriterionSpec(criterion=1, runs=2, steps=600, seed=5)
     watcher = CriterionWatcher(
-        tmp_path, cfg, lambda params, step: _SavableController(cfg), spec=spec, workers=2,
+        tmp_path, cfg, lambda params, step: _SavableController(cfg), spec=spec, workers=workers,
         log=lines.append,
     )  # fmt: skip
     try:
-        watcher.offer(100, None, process_s=1.0)
-        watcher.offer(200, None, process_s=2.0)  # queued while 100 may still be waiting
-        watcher.offer(300, None, process_s=3.0)
-        assert watcher.wait_idle(timeout=240)
+        for i, step in enumerate(steps, start=1):
+            watcher.offer(step, None, process_s=float(i))
+        assert watcher.wait_idle(timeout=timeout)
     finally:
         watcher.close()
+    return watcher, lines
+
+
+def test_criterion_watcher_checks_the_newest_checkpoint_and_finds_the_criterion(tmp_path):
+    from scorpion_mjx.training.criterion import CriterionSpec, load_results
+
+    # a short protocol so the test is cheap: 2 starts x 60 s, 1 of 2 must converge
+    spec = CriterionSpec(criterion=1, runs=2, steps=600, seed=5)
+    # 200 and 300 are offered while 100 may still be waiting
+    watcher, lines = _watch_heading(tmp_path, spec, workers=2, steps=(100, 200, 300), timeout=240)
     checked = [r["step"] for r in watcher.results]
     assert checked[-1] == 300  # the newest is always checked
     assert sorted(checked + watcher.skipped) == [100, 200, 300]
@@ -233,23 +242,12 @@ def _fake_random_starts(converged_by_seed, calls):
 )
 def test_confirm_seeds_must_pass_too(monkeypatch, tmp_path, converged, expect_hit, expect_calls):
     from scorpion_mjx.evaluation import protocols
-    from scorpion_mjx.task import TaskConfig
-    from scorpion_mjx.training.criterion import CriterionSpec, CriterionWatcher, load_results
+    from scorpion_mjx.training.criterion import CriterionSpec, load_results
 
     calls = []
     monkeypatch.setattr(protocols, "random_starts", _fake_random_starts(converged, calls))
-    cfg = TaskConfig(observation="heading_frame")
     spec = CriterionSpec(criterion=2, runs=2, steps=10, seed=5, confirm_seeds=(7, 8))
-    lines = []
-    watcher = CriterionWatcher(
-        tmp_path, cfg, lambda params, step: _SavableController(cfg), spec=spec, workers=1,
-        log=lines.append,
-    )  # fmt: skip
-    try:
-        watcher.offer(100, None, process_s=1.0)
-        assert watcher.wait_idle(timeout=60)
-    finally:
-        watcher.close()
+    watcher, lines = _watch_heading(tmp_path, spec, workers=1, steps=(100,), timeout=60)
     assert watcher.error is None
     assert calls == expect_calls
     assert (watcher.hit is not None) == expect_hit

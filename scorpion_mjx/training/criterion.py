@@ -243,29 +243,26 @@ class CriterionWatcher:
             )
             return result
 
+        def counts(result: dict[str, Any]) -> dict[str, Any]:
+            return {
+                "converged": int(result["converged"]),
+                "runs": int(result["runs"]),
+                "mean_final_error_cm": result["mean_final_error_cm"],
+                "invalid_physics_runs": int(result["invalid_physics_runs"]),
+            }
+
         result = run(self.seed)
         met = int(result["converged"]) >= spec.criterion
         confirm = []
         for seed in spec.confirm_seeds if met else ():
-            other = run(int(seed))
-            confirm.append(
-                {
-                    "seed": int(seed),
-                    "converged": int(other["converged"]),
-                    "mean_final_error_cm": other["mean_final_error_cm"],
-                    "invalid_physics_runs": int(other["invalid_physics_runs"]),
-                }
-            )
+            confirm.append({"seed": int(seed), **counts(run(int(seed)))})
             if confirm[-1]["converged"] < spec.criterion:
                 met = False
                 break
         entry = {
             "step": step,
             "process_s": process_s,
-            "converged": int(result["converged"]),
-            "runs": int(result["runs"]),
-            "mean_final_error_cm": result["mean_final_error_cm"],
-            "invalid_physics_runs": int(result["invalid_physics_runs"]),
+            **counts(result),
             "confirm": confirm,
             "met": met,
             "check_s": time.monotonic() - t0,
