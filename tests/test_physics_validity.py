@@ -111,6 +111,28 @@ def test_randomized_worlds_in_c_mujoco(tmp_path):
     assert rec["gap_steps_over_limit"] == 0 and rec["max_loop_gap_mm"] < 1.0, rec["failures"]
 
 
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize("seed", [11, 21])
+def test_randomized_worlds_on_rough_ground_keep_every_loop_closed(seed):
+    """The heavy corner of the randomization: rough ground, random saturated actions, 6,400 env
+    steps (96,000 physics steps, ~12 s). With 4 Newton / 4 line-search iterations seed 11
+    opened a loop by 6.5 mm in 6 env steps (an unconverged solve: the same episodes re-run
+    with 50 / 50 iterations stay under 0.9 mm); with 5 / 5 and the loop dmax 0.99 seed 21 had 2
+    steps of 1.1 mm. The committed 5 / 5 with dmax 0.995 keeps both under 1 mm."""
+    rec = V.run_mujoco(
+        scene_path(),
+        num_envs=8,
+        env_steps=6400,
+        episode_steps=50,
+        motor_speed=RATED,
+        terrain="rough",
+        seed=seed,
+    )
+    assert rec["env_steps"] == 6400
+    assert rec["nan_count"] == 0 and rec["warning_count"] == 0, rec["failures"]
+    assert rec["gap_steps_over_limit"] == 0 and rec["max_loop_gap_mm"] < 1.0, rec["failures"]
+
+
 def test_friction_keeps_the_pyramid_regularization_of_mu_1():
     """The root cause of the low-friction blow-up: MuJoCo regularizes pyramidal friction edges
     with R ~ mu^2 (1 + mu^2) / impratio, 20x stiffer at mu = 0.3 than at 1. Friction(mu)

@@ -18,5 +18,5 @@ tail -c +44400001 "$tmp/tree.tar.xz" > .gpuwB/part
 # call 1 carries the tree too (~4 MB): three small wheels go with the second part instead
 mv .gpuwheelsmin/trimesh-*.whl .gpuwheelsmin/simplejson-*.whl .gpuwheelsmin/tensorboardx-*.whl .gpuwB/
 # the model before the 2026-12-17 physics change, for physics_fix.sh's before/after benchmark
-mkdir -p .gpuwB/old && for f in scene.xml scorpion.xml; do git show 44a68f2:models/mjcf/$f > .gpuwB/old/$f; done
+mkdir -p .gpuwB/old && for f in scene.xml scorpion.xml; do git show a24d7b9:models/mjcf/$f > .gpuwB/old/$f; done
 ls -la .gpuwA/part .gpuwB/part; du -sh .gpuwheelsmin; rm -rf "$tmp"
