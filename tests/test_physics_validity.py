@@ -115,10 +115,11 @@ def test_randomized_worlds_in_c_mujoco(tmp_path):
 @pytest.mark.parametrize("seed", [11, 21])
 def test_randomized_worlds_on_rough_ground_keep_every_loop_closed(seed):
     """The heavy corner of the randomization: rough ground, random saturated actions, 6,400 env
-    steps (96,000 physics steps, ~12 s). With 4 Newton / 4 line-search iterations seed 11
-    opened a loop by 6.5 mm in 6 env steps (an unconverged solve: the same episodes re-run
-    with 50 / 50 iterations stay under 0.9 mm); with 5 / 5 and the loop dmax 0.99 seed 21 had 2
-    steps of 1.1 mm. The committed 5 / 5 with dmax 0.995 keeps both under 1 mm."""
+    steps (96,000 physics steps, ~12 s). With 4 Newton / 4 line-search iterations and the loop
+    solimp 0.95-0.99 (a24d7b9) seed 11 opened a loop by 6.5 mm in 6 env steps (an unconverged
+    solve: the same episodes re-run with 50 / 50 iterations stay under 0.9 mm); with 5 / 5 and
+    0.95-0.99, seed 21 had 2 steps of 1.1 mm. The committed 6 / 6 with 0.99-0.995 keeps both
+    under 0.6 mm (docs/physics_validity.md)."""
     rec = V.run_mujoco(
         scene_path(),
         num_envs=8,

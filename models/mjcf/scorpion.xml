@@ -3,7 +3,7 @@
      scorpion-urdf2mjcf URDF --config CONFIG.toml --out DIR -->
 <mujoco model="scorpion">
   <compiler angle="radian" autolimits="true" inertiafromgeom="false" fusestatic="true"/>
-  <option timestep="0.00666666666667" integrator="implicitfast" solver="Newton" iterations="5" ls_iterations="5" cone="pyramidal" jacobian="auto" gravity="0 0 -9.81"/>
+  <option timestep="0.00666666666667" integrator="implicitfast" solver="Newton" iterations="6" ls_iterations="6" cone="pyramidal" jacobian="auto" gravity="0 0 -9.81"/>
   <default>
     <default class="scorpion">
       <joint armature="0.001" damping="0" frictionloss="0"/>
@@ -17,7 +17,7 @@
       <default class="scorpion_loop">
         <site size="0.004" group="4" rgba="1 0.2 0.2 1"/>
       </default>
-      <equality solref="0.0134 1" solimp="0.95 0.995 0.001 0.5 2"/>
+      <equality solref="0.0134 1" solimp="0.99 0.995 0.001 0.5 2"/>
     </default>
   </default>
   <asset>

@@ -278,7 +278,10 @@ closures, floor-only contacts; timestep 1/150 s, i.e. 15 physics substeps per 0.
 step, since commit 000493f of 2026-12-14: each device section says the substeps its records
 ran at; since commits e8ca8d8 and 2fe8da3 of 2026-12-14 its welded links are fused at compile
 time and the Newton solver runs 4 line-search iterations instead of 8, with the robot's
-acceptance figures unchanged: records of other models or settings name them in their label)
+acceptance figures unchanged; since the evening of 2026-12-17 it runs 6 Newton and 6
+line-search iterations with stiffer loops (4 / 4 before: every record up to that date ran
+4 / 4), for physics that stays valid on rough ground ([physics validity](physics_validity.md)):
+records of other models or settings name them in their label)
 on every engine the project can run, from the same random starts (`env.reset`) under the same
 seeded action stream (policy actions in [-1, 1]^3 held for each control step and mapped to
 actuator controls by `task.action_to_controls`).
