@@ -11,12 +11,13 @@ source docs/gpu/lib.sh
 mkdir -p /tmp/old && cp .gpuwB/old/*.xml /tmp/old/ 2>/dev/null
 step bench-new 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 --threads all \
   --case-timeout 110 --time-budget 120 --note "committed model (6 / 6 solver iterations, loop solimp 0.99-0.995)" --out "$R/bench-new.json"
+# the validity counts on MuJoCo Warp next: with little time left, these two steps are the figures
+step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 16384 --env-steps 1048576 \
+  --out "$R/validity-warp.json" --note "MuJoCo Warp, random actions over the randomization range"
 # OLD=0 skips the before/after benchmark (130 s of device time)
 [ "${OLD:-1}" = 1 ] && [ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
   --threads all --model /tmp/old/scene.xml --case-timeout 110 --time-budget 120 \
   --note "model of a24d7b9 (4 / 4 solver iterations, loop solimp 0.95-0.99), same machine" --out "$R/bench-old.json"
-step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 16384 --env-steps 1048576 \
-  --out "$R/validity-warp.json" --note "MuJoCo Warp, random actions over the randomization range"
 step validity-warp-rough 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
   --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain"
 # MJX-JAX last: the longest step, and the one to lose if time runs short
