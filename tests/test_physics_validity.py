@@ -96,40 +96,34 @@ def test_scenario_edges_under_random_actions(name):
         _assert_valid(out, f"{name}, seed {seed}, {speed} rad/s")
 
 
-def test_randomized_worlds_in_c_mujoco(tmp_path):
-    rec = V.run_mujoco(
-        scene_path(),
-        num_envs=6,
-        env_steps=240,
-        episode_steps=40,
-        motor_speed=RATED,
-        terrain="none",
-        seed=11,
-    )
-    assert rec["env_steps"] == 240
-    assert rec["nan_count"] == 0 and rec["warning_count"] == 0, rec["failures"]
-    assert rec["gap_steps_over_limit"] == 0 and rec["max_loop_gap_mm"] < 1.0, rec["failures"]
+#: (num_envs, env_steps, episode_steps, terrain, seed) of the seeded randomized C MuJoCo runs.
+#: The rough-ground runs are the heavy corner of the randomization: random saturated actions,
+#: 6,400 env steps (96,000 physics steps, ~12 s) each. With 4 Newton / 4 line-search iterations
+#: and the loop solimp 0.95-0.99 (a24d7b9) seed 11 opened a loop by 6.5 mm in 6 env steps (an
+#: unconverged solve: the same episodes re-run with 50 / 50 iterations stay under 0.9 mm); with
+#: 5 / 5 and 0.95-0.99, seed 21 had 2 steps of 1.1 mm. The committed 6 / 6 with 0.99-0.995
+#: keeps both under 0.6 mm (docs/physics_validity.md).
+RANDOMIZED_RUNS = {
+    "flat": (6, 240, 40, "none", 11),
+    "rough_seed11": (8, 6400, 50, "rough", 11),
+    "rough_seed21": (8, 6400, 50, "rough", 21),
+}
 
 
 @pytest.mark.timeout(300)
-@pytest.mark.parametrize("seed", [11, 21])
-def test_randomized_worlds_on_rough_ground_keep_every_loop_closed(seed):
-    """The heavy corner of the randomization: rough ground, random saturated actions, 6,400 env
-    steps (96,000 physics steps, ~12 s). With 4 Newton / 4 line-search iterations and the loop
-    solimp 0.95-0.99 (a24d7b9) seed 11 opened a loop by 6.5 mm in 6 env steps (an unconverged
-    solve: the same episodes re-run with 50 / 50 iterations stay under 0.9 mm); with 5 / 5 and
-    0.95-0.99, seed 21 had 2 steps of 1.1 mm. The committed 6 / 6 with 0.99-0.995 keeps both
-    under 0.6 mm (docs/physics_validity.md)."""
+@pytest.mark.parametrize("run", list(RANDOMIZED_RUNS))
+def test_randomized_worlds_in_c_mujoco(run):
+    num_envs, env_steps, episode_steps, terrain, seed = RANDOMIZED_RUNS[run]
     rec = V.run_mujoco(
         scene_path(),
-        num_envs=8,
-        env_steps=6400,
-        episode_steps=50,
+        num_envs=num_envs,
+        env_steps=env_steps,
+        episode_steps=episode_steps,
         motor_speed=RATED,
-        terrain="rough",
+        terrain=terrain,
         seed=seed,
     )
-    assert rec["env_steps"] == 6400
+    assert rec["env_steps"] == env_steps
     assert rec["nan_count"] == 0 and rec["warning_count"] == 0, rec["failures"]
     assert rec["gap_steps_over_limit"] == 0 and rec["max_loop_gap_mm"] < 1.0, rec["failures"]
 
