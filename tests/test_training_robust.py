@@ -45,6 +45,22 @@ def test_robust_preset_is_fast_with_the_scenarios_drawn():
     assert all(PRESETS[p].randomization is None for p in ("paper", "fast", "cpu", "smoke"))
 
 
+def test_robust_cpu_preset_fine_tunes_the_shipped_policy_on_c_mujoco():
+    from scorpion_mjx.policy import Policy
+    from scorpion_mjx.training.presets import ROBUST_CPU_BUDGET_ENV_STEPS
+
+    cpu, robust, rcpu = get_preset("cpu"), get_preset("robust"), get_preset("robust_cpu")
+    for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
+        assert getattr(rcpu, name) == getattr(cpu, name), name
+    assert rcpu.randomization == robust.randomization == "robust"
+    assert rcpu.num_timesteps == ROBUST_CPU_BUDGET_ENV_STEPS
+    assert steps_layout(rcpu)["total_env_steps"] == ROBUST_CPU_BUDGET_ENV_STEPS
+    shipped = Policy.load(rcpu.init_policy)
+    assert shipped.task_config["observation"] == rcpu.task["observation"]
+    rcpu.validate()
+    assert all(PRESETS[p].init_policy is None for p in PRESETS if p != "robust_cpu")
+
+
 def test_config_round_trip_and_command_line_keep_the_randomization(capsys):
     cfg = get_preset("robust").replace(randomization="sensing", backend="mujoco")
     cfg.validate()
@@ -60,7 +76,6 @@ def test_config_round_trip_and_command_line_keep_the_randomization(capsys):
     ("changes", "message"),
     [
         ({"randomization": "nope"}, "unknown randomization 'nope'; expected one of"),
-        ({"backend": "mujoco"}, "draws model fields per episode, which need per-env models"),
         ({"env": "pointmass"}, "randomization needs env=scorpion"),
         ({"randomization": "robust_terrain"}, "scales the terrain per env.*mjx_impl=jax"),
     ],
@@ -72,8 +87,8 @@ def test_bad_randomization_configs_are_explained(changes, message):
 
 
 def test_bad_randomization_on_the_command_line_exits_2(capsys):
-    assert main(["--preset", "robust", "--backend", "mujoco", "--print-config"]) == 2
-    assert "need per-env models" in capsys.readouterr().err
+    assert main(["--preset", "robust", "--env", "pointmass", "--print-config"]) == 2
+    assert "randomization needs env=scorpion" in capsys.readouterr().err
     assert main(["--preset", "robust", "--randomization", "rough", "--print-config"]) == 2
     assert "unknown randomization 'rough'" in capsys.readouterr().err
     ok = ["--preset", "robust", "--randomization", "robust_terrain", "--print-config"]
@@ -106,8 +121,6 @@ def test_bad_randomizations_are_refused_by_name():
 def test_env_refuses_what_it_cannot_draw():
     from scorpion_mjx.envs import EnvConfig, make_env
 
-    with pytest.raises(ValueError, match="need per-env models: use backend='mjx'"):
-        make_env("mujoco", randomization="default")
     with pytest.raises(ValueError, match="MuJoCo Warp cannot"):
         make_env("mjx", randomization="robust_terrain", config=EnvConfig(mjx_impl="warp"))
     with pytest.raises(ValueError, match="brings its own terrain"):

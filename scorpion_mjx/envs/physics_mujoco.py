@@ -20,6 +20,9 @@ Notes:
   True)``): under the ``jax.enable_x64()`` context manager alone (JAX 0.10) the callback's
   thread does not see the setting, JAX casts its float64 result to float32, and the step
   fails with "Incorrect output dtype".
+- A randomization drawn per episode (``episode_models``, ``envs.episode_models``) gives every
+  env its own ``MjModel``: ``step(..., episode_u=u)`` sends the episode's uniforms with the
+  state, and the host rolls each env out on the model of its draw (rebuilt when it changes).
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 from flax import struct
+
+from scorpion_mjx.envs.episode_models import EpisodeModels
 
 FULLPHYSICS = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
 
@@ -121,10 +126,12 @@ class MujocoPhysics:
         substeps: int,
         nthread: int | None = None,
         template: mujoco.MjData | None = None,
+        episode_models: EpisodeModels | None = None,
     ) -> None:
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         self.mj_model = mj_model
+        self.episode_models = episode_models
         self.substeps = int(substeps)
         self.nthread = int(nthread or os.cpu_count() or 1)
         self.layout = StateLayout.of(mj_model)
@@ -154,10 +161,24 @@ class MujocoPhysics:
         phys = phys.at[self.layout.qvel].set(jnp.asarray(qvel, dtype))
         return CState(physics=phys, ctrl=jnp.asarray(ctrl, dtype), layout=self.layout)
 
-    def step(self, s: CState, ctrl: jax.Array) -> CState:
+    def step(self, s: CState, ctrl: jax.Array, episode_u: jax.Array | None = None) -> CState:
+        """One control step; ``episode_u``: the episode's uniforms, with ``episode_models``."""
         ctrl = jnp.asarray(ctrl, s.physics.dtype)
         out = jax.ShapeDtypeStruct(s.physics.shape, s.physics.dtype)
-        phys = jax.pure_callback(self._host_step, out, s.physics, ctrl, vmap_method="broadcast_all")
+        if (episode_u is None) != (self.episode_models is None):
+            raise ValueError(
+                "episode_u and episode_models go together: a per-episode randomization of "
+                "model fields needs both, a nominal batch neither"
+            )
+        if episode_u is None:
+            phys = jax.pure_callback(
+                self._host_step, out, s.physics, ctrl, vmap_method="broadcast_all"
+            )
+        else:
+            u = jnp.asarray(episode_u, s.physics.dtype)
+            phys = jax.pure_callback(
+                self._host_step, out, s.physics, ctrl, u, vmap_method="broadcast_all"
+            )
         return s.replace(physics=phys, ctrl=jnp.broadcast_to(ctrl, s.ctrl.shape))
 
     @staticmethod
@@ -192,14 +213,21 @@ class MujocoPhysics:
             buf = self._buffers[nbatch] = (models, control, states)
         return buf
 
-    def rollout(self, physics: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
-        """Host: step states (B, nstate) with controls (B, nu) held for ``substeps``."""
+    def rollout(
+        self, physics: np.ndarray, ctrl: np.ndarray, episode_u: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Host: step states (B, nstate) with controls (B, nu) held for ``substeps``; with
+        ``episode_u`` (B, k) each env on the model of its episode's draw."""
         physics = np.asarray(physics, dtype=np.float64)
         nbatch = physics.shape[0]
         if nbatch == 0:
             return physics.copy()
         with self._lock:
             models, control, states = self._buffers_for(nbatch)
+            if episode_u is not None:
+                if self.episode_models is None:
+                    raise ValueError("episode_u given, but this physics has no episode_models")
+                models = self.episode_models.models_for(episode_u)
             control[:] = np.asarray(ctrl, dtype=np.float64)[:, None, :]
             self._rollout.rollout(
                 models,
@@ -213,12 +241,13 @@ class MujocoPhysics:
             self.calls += 1
             return states[:, -1].copy()
 
-    def _host_step(self, physics: Any, ctrl: Any) -> np.ndarray:
+    def _host_step(self, physics: Any, ctrl: Any, episode_u: Any = None) -> np.ndarray:
         physics = np.asarray(physics)
         ctrl = np.asarray(ctrl)
         batch = physics.shape[:-1]
         flat = physics.reshape(-1, self.layout.size)
-        out = self.rollout(flat, ctrl.reshape(-1, self.mj_model.nu))
+        u = None if episode_u is None else np.asarray(episode_u).reshape(flat.shape[0], -1)
+        out = self.rollout(flat, ctrl.reshape(-1, self.mj_model.nu), u)
         return out.reshape(batch + (self.layout.size,)).astype(physics.dtype)
 
     def close(self) -> None:

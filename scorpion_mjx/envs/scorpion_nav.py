@@ -19,7 +19,8 @@ set, as Brax's ``DomainRandomizationVmapWrapper`` does (``scenarios.randomizatio
 Per-episode randomization (``randomization=``, a name of ``scenarios.RANDOMIZATIONS``): every
 reset draws the episode's uniforms into ``info["scenario"]["u"]``; every step rebuilds that
 env's model fields from them before the physics step and runs the drawn sensing and control
-items (``scenarios.per_episode``). Model items need ``backend="mjx"``.
+items (``scenarios.per_episode``). On the ``mujoco`` backend each env steps its own C model,
+rebuilt on the host when its draw changes (``envs.episode_models``).
 
 Episode bookkeeping: ``info["steps"]`` is the number of control steps taken in the episode.
 Under Brax's ``EpisodeWrapper`` (detected by the ``episode_metrics`` key it adds to ``info``)
@@ -228,7 +229,14 @@ class ScorpionNav(brax_base.Env):
         else:
             from scorpion_mjx.envs.physics_mujoco import MujocoPhysics
 
-            self.physics = MujocoPhysics(m, self.substeps, nthread=self.config.nthread, template=d)
+            per_env = None
+            if self.randomization is not None and self.randomization.edits_model:
+                from scorpion_mjx.envs.episode_models import EpisodeModels
+
+                per_env = EpisodeModels(m, self.randomization.items, self.robot)
+            self.physics = MujocoPhysics(
+                m, self.substeps, nthread=self.config.nthread, template=d, episode_models=per_env
+            )
             self.mjx_model = None
 
     # ------------------------------------------------------------ properties
@@ -474,8 +482,11 @@ class ScorpionNav(brax_base.Env):
             carry, policy_ctrl = self.signals.controls(scenario["carry"], policy_ctrl, self.dt, jnp)
             scenario["carry"] = carry
             ctrl = self._full_ctrl(policy_ctrl)
-            updates = self.episode_model_updates(scenario)
-            if updates:
+            updates = {} if self._backend == "mujoco" else self.episode_model_updates(scenario)
+            if self._backend == "mujoco" and self.physics.episode_models is not None:
+                # C MuJoCo: one model per env, rebuilt on the host from the episode's draw
+                ps = self.physics.step(state.pipeline_state, ctrl, episode_u=scenario["u"])
+            elif updates:
                 ps = self.physics.step(state.pipeline_state, ctrl, updates)
             else:
                 ps = self.physics.step(state.pipeline_state, ctrl)
@@ -568,13 +579,6 @@ def _check_randomization(
     """``r`` if this env can draw it per episode, else a ValueError saying why not."""
     if r is None:
         return None
-    if r.edits_model and backend != "mjx":
-        fields = ", ".join(i.scenario.name for i in r.model_items)
-        raise ValueError(
-            f"randomization {r.name!r} draws model fields per episode ({fields}), which need "
-            "per-env models: use backend='mjx' (the C MuJoCo backend steps one model for the "
-            "batch); the 'sensing' randomization runs on either backend"
-        )
     if r.terrain is not None:
         if backend == "mjx" and config.mjx_impl == "warp":
             raise ValueError(

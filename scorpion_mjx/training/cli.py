@@ -71,6 +71,8 @@ HELP = {
     "policy_hidden_sizes": "policy MLP hidden sizes, comma-separated (paper: 128,64)",
     "value_hidden_sizes": "value MLP hidden sizes, comma-separated (paper: 128,64)",
     "activation": "hidden-layer activation (paper: tanh)",
+    "init_policy": "start from this policy.npz (policy and observation normaliser; the value "
+    "network starts fresh): fine-tune e.g. the shipped policy ('none' = a fresh policy)",
     "seed": "random seed",
     "max_devices": "use at most this many local devices ('none' = all)",
     "runs_root": "parent directory of run directories",
@@ -340,11 +342,12 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(cfg.to_dict(), indent=2))
         return 0
     from scorpion_mjx.training.checkpoints import CheckpointError
+    from scorpion_mjx.training.init_policy import InitPolicyError
     from scorpion_mjx.training.runner import run_training
 
     try:
         result = run_training(cfg, run_dir=args.run_dir, resume=args.resume)
-    except (FileExistsError, CheckpointError) as exc:
+    except (FileExistsError, CheckpointError, InitPolicyError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0 if result.policy_path is not None else 1

@@ -1,5 +1,5 @@
-"""Training configurations: one dataclass, five presets (``paper``, ``fast``, ``robust``, ``cpu``,
-``smoke``).
+"""Training configurations: one dataclass, six presets (``paper``, ``fast``, ``robust``,
+``robust_cpu``, ``cpu``, ``smoke``).
 
 Every field is a command-line option of ``train.py`` (``--num-envs`` for ``num_envs`` ...), so a
 preset is only a starting point.
@@ -55,6 +55,17 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     against the nominal criterion as the run goes, but the run does not stop there (nominal
     success says nothing about the scenarios); ``evaluate.py --scenarios all`` on its
     checkpoints picks (docs/training.md, "Robust training").
+``robust_cpu`` — ``robust`` for a machine without a GPU: the shipped nominal policy
+    (``models/policies/scorpion_ppo.npz``, ``init_policy``; its value network is not in the
+    file and starts fresh) fine-tuned under the same ``robust`` per-episode draws on the
+    ``mujoco`` (C MuJoCo) backend, each env on its own C model (``envs.episode_models``), in
+    the ``cpu`` preset's layout. Training from scratch under the draws is out of reach of two
+    cores (the nominal task alone took 3.84M env steps, 83 min, on this layout); starting from
+    a policy that already walks to the waypoint leaves the run only the new worlds to learn.
+    Measured on the 2-core CPU (2026-12-17): 1,640 env steps/s with the draws (a fifth faster
+    than the nominal ``cpu`` runs of 2026-12-14, on mujoco 4.0.1 and another model); 8.19M env
+    steps in 16 intervals. The nominal criterion is not checked as it goes (its worker
+    processes would take the cores from training); the scenario table picks.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
@@ -80,7 +91,10 @@ from __future__ import annotations
 import copy
 import dataclasses
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+
+from scorpion_mjx.paths import models_dir
 
 BACKENDS = ("mjx", "mujoco")
 ENVS = ("scorpion", "pointmass")
@@ -148,6 +162,9 @@ class TrainConfig:
     policy_hidden_sizes: tuple[int, ...] = (128, 64)
     value_hidden_sizes: tuple[int, ...] = (128, 64)
     activation: str = "tanh"
+    #: Start the policy and observation normaliser from this ``policy.npz`` (a fine-tune; the
+    #: value network starts fresh; training/init_policy.py). None = a fresh policy.
+    init_policy: str | None = None
     # --- bookkeeping ----------------------------------------------------------------------
     seed: int = 0
     #: Use at most this many local devices (None = all; Brax pmaps over them).
@@ -270,12 +287,14 @@ class TrainConfig:
                 errs.append(f"criterion_confirm_seeds: {exc}")
         if self.criterion_workers is not None and self.criterion_workers <= 0:
             errs.append("criterion_workers must be positive (or None)")
+        if self.init_policy is not None and not Path(self.init_policy).is_file():
+            errs.append(f"init_policy: no policy file at {self.init_policy}")
         errs.extend(self._randomization_errors())
         if errs:
             raise ValueError("invalid training config:\n  " + "\n  ".join(errs))
 
     def _randomization_errors(self) -> list[str]:
-        """What is wrong with ``randomization`` for this config (names, backend, env)."""
+        """What is wrong with ``randomization`` for this config (names, terrain, env)."""
         if self.randomization is None:
             return []
         from scorpion_mjx.scenarios import ScenarioError, get_randomization
@@ -287,12 +306,11 @@ class TrainConfig:
         errs = []
         if self.env != "scorpion":
             errs.append(f"randomization needs env=scorpion (the scenarios' robot), got {self.env}")
-        elif r.edits_model and self.backend != "mjx":
-            errs.append(
-                f"randomization={r.name!r} draws model fields per episode, which need per-env "
-                f"models: backend=mjx, not {self.backend} (randomization='sensing' runs on both)"
-            )
-        if r.terrain is not None and (self.env_config or {}).get("mjx_impl") != "jax":
+        if (
+            r.terrain is not None
+            and self.backend == "mjx"
+            and (self.env_config or {}).get("mjx_impl") != "jax"
+        ):
             errs.append(
                 f"randomization={r.name!r} scales the terrain per env, which MuJoCo Warp cannot: "
                 "set --env-config mjx_impl=jax"
@@ -306,6 +324,9 @@ _PAPER = TrainConfig(preset="paper")
 #: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
 #: measured what it needs yet (docs/training.md).
 ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
+#: The ``robust_cpu`` preset's budget: 800 updates of 10,240 env steps in 16 intervals, about
+#: 85 minutes on 2 CPU cores at the ~1,640 env steps/s measured with the draws (2026-12-17).
+ROBUST_CPU_BUDGET_ENV_STEPS = 8_192_000
 
 PRESETS: dict[str, TrainConfig] = {
     # Full run on one GPU (see the module docstring for the numbers behind the layout).
@@ -340,6 +361,22 @@ PRESETS: dict[str, TrainConfig] = {
         # end it: meeting it nominally says nothing about the scenarios.
         criterion_check=True,
         stop_at_criterion=False,
+    ),
+    # The shipped nominal policy fine-tuned under the robust draws on 2 CPU cores (docstring).
+    "robust_cpu": _PAPER.replace(
+        preset="robust_cpu",
+        backend="mujoco",
+        task={"observation": "heading_frame"},
+        randomization="robust",
+        init_policy=str(models_dir() / "policies" / "scorpion_ppo.npz"),
+        num_timesteps=ROBUST_CPU_BUDGET_ENV_STEPS,
+        num_envs=64,
+        unroll_length=20,
+        batch_size=64,
+        num_minibatches=8,
+        num_updates_per_batch=4,
+        num_evals=17,
+        num_eval_envs=32,
     ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(

@@ -421,6 +421,21 @@ def run_training(
         if per_eval and per_eval % per_update == 0:
             layout["env_steps_per_eval"] = per_eval
             layout["updates_per_eval"] = per_eval // per_update
+    restore_value_fn = True
+    if restore_params is None and cfg.init_policy is not None:
+        # a fine-tune: policy and normaliser from the file, a fresh value network
+        from scorpion_mjx.training.init_policy import restore_params_from_policy
+
+        restore_params = restore_params_from_policy(
+            cfg.init_policy,
+            observation_size=task.observation_size,
+            action_size=task.action_size,
+            hidden_sizes=tuple(cfg.policy_hidden_sizes),
+            activation=cfg.activation,
+            observation=getattr(task, "observation", None),
+        )
+        restore_value_fn = False
+        log(f"starting the policy from {cfg.init_policy} (the value network starts fresh)")
     # absolute: Orbax refuses relative checkpoint paths
     run_dir = (Path(run_dir) if run_dir is not None else new_run_dir(cfg)).resolve()
     if proc_id != 0:
@@ -650,6 +665,7 @@ def run_training(
             progress_fn=progress_fn,
             policy_params_fn=policy_params_fn,
             restore_params=restore_params,
+            restore_value_fn=restore_value_fn,
             run_evals=cfg.run_evals,
             eval_env=eval_env,
         )

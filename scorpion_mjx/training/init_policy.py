@@ -1,0 +1,101 @@
+"""Start a training run from a policy file (``--init-policy policy.npz``): fine-tuning.
+
+A ``policy.npz`` (``scorpion_mjx.policy``) holds the policy MLP, all of its last layer (the
+Gaussian's mean and pre-softplus scale, so the exploration noise the policy had is kept), and
+the observation normaliser's mean and std. It holds no value network, so the run starts the
+value network fresh (Brax's ``restore_value_fn=False``): the first updates mostly fit the
+critic while the clipped PPO objective keeps the policy close to where it started.
+
+The normaliser continues from the file's statistics with the count set to the policy's
+training env steps (``metadata["training_env_steps"]``, else ``DEFAULT_COUNT``): a fine-tune
+moves the statistics as slowly as the original run would have, so the inputs the policy sees
+do not jump when the new run's first batch arrives.
+
+Everything that must agree is checked before training: observation and action sizes, hidden
+sizes, activation, and the observation the policy was trained on (a heading-frame policy is
+meaningless under the paper's observation).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+
+from scorpion_mjx.policy import Policy, PolicyFileError
+
+#: Normaliser count when the policy's metadata does not say how long it trained.
+DEFAULT_COUNT = 1_000_000
+
+
+class InitPolicyError(ValueError):
+    """A policy file that cannot start this run (it does not fit the run's config)."""
+
+
+def check_fits(
+    policy: Policy,
+    *,
+    observation_size: int,
+    action_size: int,
+    hidden_sizes: tuple[int, ...],
+    activation: str,
+    observation: str | None,
+) -> None:
+    """Raise :class:`InitPolicyError` naming every way ``policy`` does not fit the run."""
+    problems = []
+    if policy.observation_size != observation_size:
+        problems.append(
+            f"observation size {policy.observation_size}, the run's is {observation_size}"
+        )
+    if policy.action_size != action_size:
+        problems.append(f"action size {policy.action_size}, the run's is {action_size}")
+    if tuple(policy.hidden_sizes) != tuple(hidden_sizes):
+        problems.append(
+            f"hidden sizes {list(policy.hidden_sizes)}, the run's policy network is "
+            f"{list(hidden_sizes)} (--policy-hidden-sizes)"
+        )
+    act = policy.metadata.get("activation", "tanh")
+    if act != activation:
+        problems.append(f"activation {act}, the run's is {activation} (--activation)")
+    trained_on = (policy.task_config or {}).get("observation")
+    if observation is not None and trained_on is not None and trained_on != observation:
+        problems.append(
+            f"trained on observation={trained_on!r}, the run's task has {observation!r} "
+            f"(--task observation={trained_on})"
+        )
+    if problems:
+        raise InitPolicyError("--init-policy does not fit this run: " + "; ".join(problems))
+
+
+def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[Any, Any, None]:
+    """Brax's ``restore_params`` tuple (normaliser, policy, None) from a ``policy.npz``;
+    ``fits``: the keyword arguments of :func:`check_fits`. Pass ``restore_value_fn=False``
+    to ``ppo.train`` with it."""
+    import jax.numpy as jnp
+    from brax.training import types as brax_types
+    from brax.training.acme import running_statistics, specs
+
+    try:
+        policy = Policy.load(path)
+    except PolicyFileError as exc:
+        raise InitPolicyError(f"--init-policy {path}: {exc}") from exc
+    check_fits(policy, **fits)
+    n_obs = policy.observation_size
+    count = int(policy.metadata.get("training_env_steps") or DEFAULT_COUNT)
+    count = max(1, min(count, 2**32 - 1))
+    std = np.asarray(policy.obs_std, dtype=np.float64)
+    mean = np.asarray(policy.obs_mean, dtype=np.float64)
+    state = running_statistics.init_state(specs.Array((n_obs,), jnp.dtype("float32")))
+    dtype = state.mean.dtype
+    normalizer = state.replace(
+        count=brax_types.UInt64(hi=0, lo=count),
+        mean=jnp.asarray(mean, dtype),
+        std=jnp.asarray(std, dtype),
+        summed_variance=jnp.asarray(std * std * count, dtype),
+    )
+    layers = {
+        f"hidden_{i}": {"kernel": jnp.asarray(k, jnp.float32), "bias": jnp.asarray(b, jnp.float32)}
+        for i, (k, b) in enumerate(zip(policy.kernels, policy.biases, strict=True))
+    }
+    return normalizer, {"params": layers}, None
