@@ -52,7 +52,15 @@ def test_robust_cpu_preset_fine_tunes_the_shipped_policy_on_c_mujoco():
     cpu, robust, rcpu = get_preset("cpu"), get_preset("robust"), get_preset("robust_cpu")
     for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
         assert getattr(rcpu, name) == getattr(cpu, name), name
-    assert rcpu.randomization == robust.randomization == "robust"
+    assert robust.randomization == "robust" and rcpu.randomization == "robust_climbable"
+    # the same draws but for the slopes, kept to what the mechanism can climb
+    full, climb = sc.get_randomization("robust").items, sc.get_randomization("robust_climbable")
+    assert [i.scenario for i in full] == [i.scenario for i in climb.items]
+    for a, b in zip(full, climb.items, strict=True):
+        if a.scenario.name == "slope":
+            assert a.ranges["degrees"] == (0.0, 15.0) and b.ranges["degrees"] == (0.0, 8.0)
+        else:
+            assert a == b
     assert rcpu.num_timesteps == ROBUST_CPU_BUDGET_ENV_STEPS
     assert steps_layout(rcpu)["total_env_steps"] == ROBUST_CPU_BUDGET_ENV_STEPS
     shipped = Policy.load(rcpu.init_policy)

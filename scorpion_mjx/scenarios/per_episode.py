@@ -228,6 +228,30 @@ ROUGH_TERRAIN: tuple[Uniform, ...] = (
     Uniform(Rough(height_cm=3.0, build_height_cm=3.0), {"height_cm": (0.01, 3.0)}),
 )
 
+#: The steepest slope ``CLIMBABLE_RANDOMIZATION`` draws (deg): past what the mechanism climbs.
+#: The heading baseline reaches 24 / 25 at 5 deg uphill and 6 / 25 at 7.5 deg
+#: (docs/evaluation_scenarios.md), so slopes to 15 deg put a third of the episodes where
+#: reaching the waypoint is not possible for any controller; 8 deg keeps the table's 5 deg
+#: inside with a margin.
+CLIMBABLE_SLOPE_DEG = 8.0
+
+
+def _climbable(items: tuple[Uniform, ...]) -> tuple[Uniform, ...]:
+    out = []
+    for item in items:
+        if item.scenario.name == "slope":
+            ranges = dict(item.ranges, degrees=(0.0, CLIMBABLE_SLOPE_DEG))
+            item = dataclasses.replace(item, ranges=ranges)
+        out.append(item)
+    return tuple(out)
+
+
+#: ``robust`` with slopes to ``CLIMBABLE_SLOPE_DEG`` only: every drawn world is one the
+#: waypoint can be reached in (the physics is still checked over the full 15 deg).
+CLIMBABLE_RANDOMIZATION: tuple[Uniform, ...] = _climbable(
+    DEFAULT_RANDOMIZATION + SENSING_RANDOMIZATION
+)
+
 #: Every named randomization (``TrainConfig.randomization``, ``make_env(randomization=)``).
 RANDOMIZATIONS: dict[str, Randomization] = {
     r.name: r
@@ -248,6 +272,11 @@ RANDOMIZATIONS: dict[str, Randomization] = {
             "robust",
             DEFAULT_RANDOMIZATION + SENSING_RANDOMIZATION,
             "default + sensing, on the flat floor (fields MuJoCo Warp batches per env)",
+        ),
+        Randomization(
+            "robust_climbable",
+            CLIMBABLE_RANDOMIZATION,
+            f"robust with slopes 0-{CLIMBABLE_SLOPE_DEG:g} deg (what the mechanism can climb)",
         ),
         Randomization(
             "robust_terrain",
