@@ -23,7 +23,9 @@ def test_presets_valid_and_paper_values(name):
     cfg = get_preset(name)
     cfg.validate(device_count=1)
     assert cfg.preset == name
-    assert cfg.learning_rate == 1e-3 and cfg.discounting == 0.99 and cfg.entropy_cost == 5e-4
+    # the paper's learning rate, but for the fine-tune of an already trained policy
+    assert cfg.learning_rate == (3e-4 if name == "robust_cpu" else 1e-3)
+    assert cfg.discounting == 0.99 and cfg.entropy_cost == 5e-4
     assert cfg.policy_hidden_sizes == (128, 64) and cfg.value_hidden_sizes == (128, 64)
     assert cfg.activation == "tanh"
     layout = steps_layout(cfg)

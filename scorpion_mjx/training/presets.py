@@ -62,10 +62,13 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     the ``cpu`` preset's layout. Training from scratch under the draws is out of reach of two
     cores (the nominal task alone took 3.84M env steps, 83 min, on this layout); starting from
     a policy that already walks to the waypoint leaves the run only the new worlds to learn.
-    Measured on the 2-core CPU (2026-12-17): 1,640 env steps/s with the draws (a fifth faster
-    than the nominal ``cpu`` runs of 2026-12-14, on mujoco 4.0.1 and another model); 8.19M env
-    steps in 16 intervals. The nominal criterion is not checked as it goes (its worker
-    processes would take the cores from training); the scenario table picks.
+    The draws are ``robust_climbable`` (``robust`` with slopes to 8 deg only, what the
+    mechanism can climb) and the learning rate 3e-4: a first fine-tune under ``robust`` at the
+    paper's 1e-3 lost the policy's precision at the waypoint (nominal 4 / 12 of a 12-start check
+    after 2.05M env steps, final error 9.5 cm; docs/training.md). Measured on the 2-core CPU
+    (2026-12-17): 1,590-2,220 env steps/s with the draws; 8.19M env steps in 16 intervals. The
+    nominal criterion is not checked as it goes (its worker processes would take the cores
+    from training); the scenario table judges the result.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
@@ -324,8 +327,8 @@ _PAPER = TrainConfig(preset="paper")
 #: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
 #: measured what it needs yet (docs/training.md).
 ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
-#: The ``robust_cpu`` preset's budget: 800 updates of 10,240 env steps in 16 intervals, about
-#: 85 minutes on 2 CPU cores at the ~1,640 env steps/s measured with the draws (2026-12-17).
+#: The ``robust_cpu`` preset's budget: 800 updates of 10,240 env steps in 16 intervals, 65-85
+#: minutes on 2 CPU cores at the 1,600-2,200 env steps/s measured with the draws (2026-12-17).
 ROBUST_CPU_BUDGET_ENV_STEPS = 8_192_000
 
 PRESETS: dict[str, TrainConfig] = {
