@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
-from scorpion_mjx.scenarios.fields import NumpyFields, RobotIndex, _get_path
+from scorpion_mjx.scenarios.fields import NumpyFields, RobotIndex
 from scorpion_mjx.scenarios.randomize import Uniform, edit_fields, total_size
 
 
@@ -47,9 +47,9 @@ class EpisodeModels:
             self._u = np.concatenate([self._u, pad])
 
     def _restore(self, i: int) -> None:
-        model = self._models[i]
+        base, model = NumpyFields(self.base), NumpyFields(self._models[i])
         for name in self._changed[i]:
-            NumpyFields(model).set(name, np.array(_get_path(self.base, name), copy=True))
+            model.set(name, base.get(name))
         self._changed[i] = set()
 
     def rebuild(self, i: int, u: np.ndarray) -> mujoco.MjModel:

@@ -170,15 +170,10 @@ class MujocoPhysics:
                 "episode_u and episode_models go together: a per-episode randomization of "
                 "model fields needs both, a nominal batch neither"
             )
-        if episode_u is None:
-            phys = jax.pure_callback(
-                self._host_step, out, s.physics, ctrl, vmap_method="broadcast_all"
-            )
-        else:
-            u = jnp.asarray(episode_u, s.physics.dtype)
-            phys = jax.pure_callback(
-                self._host_step, out, s.physics, ctrl, u, vmap_method="broadcast_all"
-            )
+        extra = () if episode_u is None else (jnp.asarray(episode_u, s.physics.dtype),)
+        phys = jax.pure_callback(
+            self._host_step, out, s.physics, ctrl, *extra, vmap_method="broadcast_all"
+        )
         return s.replace(physics=phys, ctrl=jnp.broadcast_to(ctrl, s.ctrl.shape))
 
     @staticmethod

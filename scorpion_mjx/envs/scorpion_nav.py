@@ -482,11 +482,13 @@ class ScorpionNav(brax_base.Env):
             carry, policy_ctrl = self.signals.controls(scenario["carry"], policy_ctrl, self.dt, jnp)
             scenario["carry"] = carry
             ctrl = self._full_ctrl(policy_ctrl)
-            updates = {} if self._backend == "mujoco" else self.episode_model_updates(scenario)
-            if self._backend == "mujoco" and self.physics.episode_models is not None:
-                # C MuJoCo: one model per env, rebuilt on the host from the episode's draw
-                ps = self.physics.step(state.pipeline_state, ctrl, episode_u=scenario["u"])
-            elif updates:
+            if self._backend == "mujoco":
+                # C MuJoCo: with model items, one model per env, rebuilt on the host from the
+                # episode's draw
+                per_env = self.physics.episode_models is not None
+                u = scenario["u"] if per_env else None
+                ps = self.physics.step(state.pipeline_state, ctrl, episode_u=u)
+            elif updates := self.episode_model_updates(scenario):
                 ps = self.physics.step(state.pipeline_state, ctrl, updates)
             else:
                 ps = self.physics.step(state.pipeline_state, ctrl)

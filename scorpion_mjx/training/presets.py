@@ -57,8 +57,8 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     checkpoints picks (docs/training.md, "Robust training").
 ``robust_cpu`` — ``robust`` for a machine without a GPU: the shipped nominal policy
     (``models/policies/scorpion_ppo.npz``, ``init_policy``; its value network is not in the
-    file and starts fresh) fine-tuned under the same ``robust`` per-episode draws on the
-    ``mujoco`` (C MuJoCo) backend, each env on its own C model (``envs.episode_models``), in
+    file and starts fresh) fine-tuned under per-episode draws on the ``mujoco`` (C MuJoCo)
+    backend, each env on its own C model (``envs.episode_models``), in
     the ``cpu`` preset's layout. Training from scratch under the draws is out of reach of two
     cores (the nominal task alone took 3.84M env steps, 83 min, on this layout); starting from
     a policy that already walks to the waypoint leaves the run only the new worlds to learn.
@@ -66,9 +66,10 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     mechanism can climb) and the learning rate 3e-4: a first fine-tune under ``robust`` at the
     paper's 1e-3 lost the policy's precision at the waypoint (nominal 4 / 12 of a 12-start check
     after 2.05M env steps, final error 9.5 cm; docs/training.md). Measured on the 2-core CPU
-    (2026-12-17): 1,590-2,220 env steps/s with the draws; 8.19M env steps in 16 intervals. The
-    nominal criterion is not checked as it goes (its worker processes would take the cores
-    from training); the scenario table judges the result.
+    (2026-12-17): 1,590-2,220 env steps/s with the draws; of its budget (8.19M env steps in 16
+    intervals) a 63-minute wall budget trained 6.14M, and the result was not robust (nominal
+    21 / 25; docs/training.md). The nominal criterion is not checked as it goes (its worker
+    processes would take the cores from training); the scenario table judges the result.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25

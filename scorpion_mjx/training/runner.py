@@ -432,7 +432,7 @@ def run_training(
             action_size=task.action_size,
             hidden_sizes=tuple(cfg.policy_hidden_sizes),
             activation=cfg.activation,
-            observation=getattr(task, "observation", None),
+            observation=task.observation,
         )
         restore_value_fn = False
         log(f"starting the policy from {cfg.init_policy} (the value network starts fresh)")
