@@ -34,7 +34,8 @@ def test_robust_preset_is_fast_with_the_scenarios_drawn():
     fast, robust = get_preset("fast"), get_preset("robust")
     for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
         assert getattr(robust, name) == getattr(fast, name), name
-    assert robust.randomization == "robust" and sc.get_randomization("robust").edits_model
+    assert robust.randomization == "robust_climbable"
+    assert sc.get_randomization("robust_climbable").edits_model
     assert robust.num_timesteps == ROBUST_BUDGET_ENV_STEPS > fast.num_timesteps
     assert steps_layout(robust)["total_env_steps"] >= ROBUST_BUDGET_ENV_STEPS
     assert steps_layout(robust)["env_steps_per_eval"] == steps_layout(fast)["env_steps_per_eval"]
@@ -52,7 +53,7 @@ def test_robust_cpu_preset_fine_tunes_the_shipped_policy_on_c_mujoco():
     cpu, robust, rcpu = get_preset("cpu"), get_preset("robust"), get_preset("robust_cpu")
     for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
         assert getattr(rcpu, name) == getattr(cpu, name), name
-    assert robust.randomization == "robust" and rcpu.randomization == "robust_climbable"
+    assert robust.randomization == rcpu.randomization == "robust_climbable"
     # the same draws but for the slopes, kept to what the mechanism can climb
     full, climb = sc.get_randomization("robust").items, sc.get_randomization("robust_climbable")
     assert [i.scenario for i in full] == [i.scenario for i in climb.items]
@@ -143,10 +144,10 @@ def test_training_env_is_randomized_and_the_eval_env_nominal():
 
     cfg = get_preset("robust").replace(env_config={"mjx_impl": "jax"})
     task = make_task(cfg)
-    assert make_training_env(cfg, task).randomization.name == "robust"
+    assert make_training_env(cfg, task).randomization.name == "robust_climbable"
     assert make_training_env(cfg, task, nominal=True).randomization is None
     record = randomization_record(cfg)
-    assert record["per"] == "episode" and record["name"] == "robust"
+    assert record["per"] == "episode" and record["name"] == "robust_climbable"
     assert randomization_record(get_preset("fast")) is None
 
 
@@ -313,13 +314,13 @@ def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path, quick_co
     result = run_training(cfg, run_dir=tmp_path / "run")
     assert result.env_steps == 80 and result.policy_path is not None
     record = json.loads((tmp_path / "run" / "config.json").read_text())
-    assert record["train"]["randomization"] == "robust"
+    assert record["train"]["randomization"] == "robust_climbable"
     items = record["randomization"]["items"]
     assert record["randomization"]["per"] == "episode"
-    assert len(items) == len(sc.get_randomization("robust").items)
+    assert len(items) == len(sc.get_randomization("robust_climbable").items)
     assert items[0]["scenario"].startswith("friction(") and items[0]["ranges"] == {"mu": [0.2, 1.5]}
     meta = Policy.load(result.policy_path).metadata
-    assert meta["randomized"] is True and meta["randomization"]["name"] == "robust"
+    assert meta["randomized"] is True and meta["randomization"]["name"] == "robust_climbable"
     assert meta["preset"] == "robust"
 
 

@@ -46,10 +46,14 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     2: 24 / 25 at 6.39M, 23 / 25 at 12.78M on the selection seed); ``python -m
     scorpion_mjx.evaluation.sweep`` picks.
     ``python train.py`` uses this preset where JAX sees an accelerator.
-``robust`` — ``fast`` (its batch layout, observation and PPO values) with the ``robust``
-    randomization (``scorpion_mjx.scenarios.per_episode``): every training episode draws a
-    floor friction, a slope, a payload, link tolerances, in some episodes a weak motor or a lost
-    foot, observation noise, one step of latency and a yaw drift. The budget,
+``robust`` — ``fast`` (its batch layout, observation and PPO values) with the
+    ``robust_climbable`` randomization (``scorpion_mjx.scenarios.per_episode``): every training
+    episode draws a floor friction, a slope to 8 deg, a payload, link tolerances, in some
+    episodes a weak motor or a lost foot, observation noise, one step of latency and a yaw
+    drift. Slopes stop at 8 deg, not the physics range's 15 (``--randomization robust``): the
+    heading baseline climbs 5 deg (24 / 25) and 7.5 deg only 6 / 25, so past 8 deg an episode's
+    waypoint is out of reach for any controller and its samples teach nothing the target
+    severities need; the issue's slope target is the steepest the baseline climbs. The budget,
     ``ROBUST_BUDGET_ENV_STEPS``, is three times ``fast``'s (60.9M env steps in 93 intervals); a
     guess, not a measurement: no robust run has been made yet. Each checkpoint is checked
     against the nominal criterion as the run goes, but the run does not stop there (nominal
@@ -357,7 +361,8 @@ PRESETS: dict[str, TrainConfig] = {
         task={"observation": "heading_frame"},
         batch_size=256,
         num_minibatches=32,
-        randomization="robust",
+        # slopes to 8 deg: what the mechanism climbs (module docstring)
+        randomization="robust_climbable",
         num_timesteps=ROBUST_BUDGET_ENV_STEPS,
         num_evals=94,
         run_evals=False,
