@@ -50,12 +50,12 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     ``robust_climbable`` randomization (``scorpion_mjx.scenarios.per_episode``): every training
     episode draws a floor friction, a slope to 8 deg, a payload, link tolerances, in some
     episodes a weak motor or a lost foot, observation noise, one step of latency and a yaw
-    drift. Slopes stop at 8 deg, not the physics range's 15 (``--randomization robust``): the
-    heading baseline climbs 5 deg (24 / 25) and 7.5 deg only 6 / 25, so past 8 deg an episode's
-    waypoint is out of reach for any controller and its samples teach nothing the target
-    severities need; the issue's slope target is the steepest the baseline climbs. The budget,
+    drift. Slopes stop at ``CLIMBABLE_SLOPE_DEG``, not the physics range's 15 deg
+    (``--randomization robust``): past it the waypoint uphill is out of reach for any
+    controller (the constant's comment has the heading baseline's figures), and the slope
+    target is the steepest the baseline climbs; a choice, not compared in a run. The budget,
     ``ROBUST_BUDGET_ENV_STEPS``, is three times ``fast``'s (60.9M env steps in 93 intervals); a
-    guess, not a measurement: no robust run has been made yet. Each checkpoint is checked
+    guess, not a measurement: no GPU robust run has been made yet. Each checkpoint is checked
     against the nominal criterion as the run goes, but the run does not stop there (nominal
     success says nothing about the scenarios); ``evaluate.py --scenarios all`` on its
     checkpoints picks (docs/training.md, "Robust training").
@@ -64,16 +64,18 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     file and starts fresh) fine-tuned under per-episode draws on the ``mujoco`` (C MuJoCo)
     backend, each env on its own C model (``envs.episode_models``), in
     the ``cpu`` preset's layout. Training from scratch under the draws is out of reach of two
-    cores (the nominal task alone took 3.84M env steps, 83 min, on this layout); starting from
-    a policy that already walks to the waypoint leaves the run only the new worlds to learn.
-    The draws are ``robust_climbable`` (``robust`` with slopes to 8 deg only, what the
-    mechanism can climb) and the learning rate 3e-4: a first fine-tune under ``robust`` at the
-    paper's 1e-3 lost the policy's precision at the waypoint (nominal 4 / 12 of a 12-start check
-    after 2.05M env steps, final error 9.5 cm; docs/training.md). Measured on the 2-core CPU
-    (2026-12-17): 1,590-2,220 env steps/s with the draws; of its budget (8.19M env steps in 16
-    intervals) a 63-minute wall budget trained 6.14M, and the result was not robust (nominal
-    21 / 25; docs/training.md). The nominal criterion is not checked as it goes (its worker
-    processes would take the cores from training); the scenario table judges the result.
+    cores (the nominal task alone took 3.84M env steps, 83 min, on this layout; 12.29M env
+    steps from scratch under the draws peaked at 13 / 25 nominal, 2026-12-18,
+    docs/training.md); starting from a policy that already walks to the waypoint leaves the run
+    only the new worlds to learn. The draws are ``robust``'s (``robust_climbable``) and the
+    learning rate 3e-4: a first fine-tune under ``--randomization robust`` (slopes to 15 deg)
+    at the paper's 1e-3 lost the policy's precision at the waypoint (nominal 4 / 12 of a
+    12-start check after 2.05M env steps, final error 9.5 cm; docs/training.md). Measured on
+    the 2-core CPU (2026-12-17): 1,590-2,220 env steps/s with the draws; of its budget (8.19M
+    env steps in 16 intervals) a 63-minute wall budget trained 6.14M, and the result was not
+    robust (nominal 21 / 25; docs/training.md). The nominal criterion is not checked as it
+    goes (its worker processes would take the cores from training); the scenario table judges
+    the result.
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
