@@ -121,3 +121,46 @@ def test_uniforms_and_per_env_models_go_together(base_model):
         phys.rollout(
             np.zeros((1, phys.layout.size)), np.zeros((1, base_model.nu)), np.zeros((1, 3))
         )
+
+
+@needs_scene
+@pytest.mark.parametrize("scenario", [None, "rough"])
+def test_the_texture_free_model_is_the_same_physics_in_a_fraction_of_the_memory(scenario):
+    """The C backend's per-env models are built without the render-only textures; stepping
+    them must give bitwise the states of the full scene (flat and heightfield terrain)."""
+    import mujoco
+    import mujoco.rollout
+
+    full = sc.load_mj_model(scene_path(), sc.get(scenario))
+    bare = sc.load_mj_model(scene_path(), sc.get(scenario), textures=False)
+    assert full.ntexdata > 0 and bare.ntexdata == 0
+    assert bare.nbuffer < full.nbuffer / 5
+    d = mujoco.MjData(full)
+    mujoco.mj_resetDataKeyframe(full, d, 0)
+    mujoco.mj_forward(full, d)
+    nstate = mujoco.mj_stateSize(full, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    x0 = np.empty(nstate)
+    mujoco.mj_getState(full, d, x0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    ctrl = np.random.default_rng(3).uniform(-1, 1, size=(1, 300, full.nu))
+    ctrl *= full.actuator_ctrlrange[:, 1]
+    out = [mujoco.rollout.rollout(m, mujoco.MjData(m), x0[None], ctrl)[0] for m in (full, bare)]
+    np.testing.assert_array_equal(out[1], out[0])
+
+
+@needs_scene
+def test_a_randomized_c_env_keeps_its_per_env_models_texture_free():
+    from scorpion_mjx.envs import make_env
+    from scorpion_mjx.envs.physics_mujoco import MujocoPhysics
+
+    env = make_env("mujoco", randomization="default")
+    assert env.mj_model.ntexdata > 0  # the env's own model still renders
+    assert env.physics.episode_models.base.ntexdata == 0
+    # the robot without the scene's floor: one geom fewer, so it cannot share the MjData
+    tiny = sc.load_mj_model(scene_path().with_name("scorpion.xml"))
+    with pytest.raises(ValueError, match="differs from the batch model"):
+        MujocoPhysics(
+            env.mj_model,
+            env.substeps,
+            nthread=1,
+            episode_models=EpisodeModels(tiny, env.randomization.items, env.robot),
+        )

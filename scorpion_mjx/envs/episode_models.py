@@ -11,6 +11,11 @@ never accumulate (a payload's mass is added to the base mass, not to the last ep
 
 A rebuild costs well under a millisecond of Python per env; with 500-step episodes it runs
 for about one env in 500 per step, next to 15 physics substeps for every env.
+
+Memory: the env passes a base compiled without the scene's render-only textures
+(``scenarios.without_textures``), 0.1 MB a copy where the full scene is 5.1 MB; at the GPU
+layout's 8,192 envs that is 0.9 GB instead of 42 GB (the full copies ran a 24 GB machine out
+of memory, 2026-12-18).
 """
 
 from __future__ import annotations

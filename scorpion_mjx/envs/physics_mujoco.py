@@ -132,6 +132,15 @@ class MujocoPhysics:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
         self.mj_model = mj_model
         self.episode_models = episode_models
+        if episode_models is not None:
+            # The rollout skips MuJoCo's checks; the per-env models (built from their own,
+            # texture-free base) must have this model's sizes to share its MjData.
+            sizes = ("nq", "nv", "nu", "na", "nbody", "ngeom", "neq", "nsite", "nsensordata")
+            diff = [n for n in sizes if getattr(episode_models.base, n) != getattr(mj_model, n)]
+            if diff:
+                raise ValueError(
+                    f"episode_models' base model differs from the batch model in {diff}"
+                )
         self.substeps = int(substeps)
         self.nthread = int(nthread or os.cpu_count() or 1)
         self.layout = StateLayout.of(mj_model)

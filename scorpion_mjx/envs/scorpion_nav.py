@@ -77,13 +77,15 @@ def load_model(
     model_path: str | os.PathLike | None,
     config: EnvConfig,
     scenario: scenarios.Scenario | str | None = None,
+    textures: bool = True,
 ) -> mujoco.MjModel:
     """The C model the env simulates: the scene (or the scenario's terrain variant) with the
-    scenario's model edits and the config's solver overrides."""
+    scenario's model edits and the config's solver overrides; ``textures=False`` leaves out
+    the render-only textures (for one model per env: ``envs.episode_models``)."""
     path = Path(model_path) if model_path is not None else default_model_path()
     if not path.exists():
         raise FileNotFoundError(f"model file not found: {path}")
-    m = scenarios.load_mj_model(path, scenarios.get(scenario))
+    m = scenarios.load_mj_model(path, scenarios.get(scenario), textures=textures)
     # C MuJoCo silently resets to qpos0 on divergence; MJX cannot. Let it show as NaN in both.
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
     if config.solver_iterations is not None:
@@ -233,7 +235,10 @@ class ScorpionNav(brax_base.Env):
             if self.randomization is not None and self.randomization.edits_model:
                 from scorpion_mjx.envs.episode_models import EpisodeModels
 
-                per_env = EpisodeModels(m, self.randomization.items, self.robot)
+                # One model per env: their base leaves out the textures (4.7 MB of the
+                # committed scene's 5.1 MB; render-only), else 8,192 envs need 42 GB.
+                physics_only = load_model(self.model_path, self.config, built, textures=False)
+                per_env = EpisodeModels(physics_only, self.randomization.items, self.robot)
             self.physics = MujocoPhysics(
                 m, self.substeps, nthread=self.config.nthread, template=d, episode_models=per_env
             )

@@ -85,7 +85,13 @@ from scorpion_mjx.scenarios.randomize import (
 )
 from scorpion_mjx.scenarios.registry import KINDS, PRESETS, get, make, names, parse, parse_list
 from scorpion_mjx.scenarios.signals import ActionLatency, ObservationNoise, SignalPath, YawDrift
-from scorpion_mjx.scenarios.terrain import Rough, StepField, TerrainSpec, terrain_model
+from scorpion_mjx.scenarios.terrain import (
+    Rough,
+    StepField,
+    TerrainSpec,
+    terrain_model,
+    without_textures,
+)
 from scorpion_mjx.scenarios.world import Friction, Slope
 
 NOMINAL = Scenario()
@@ -139,5 +145,6 @@ __all__ = [
     "sample",
     "scenarios_from_uniforms",
     "terrain_model",
+    "without_textures",
     "uniforms_for",
 ]

@@ -34,10 +34,13 @@ def _parts(scenario: Scenario | Iterable[Scenario] | None) -> list[Scenario]:
 
 
 def load_mj_model(
-    model_path: str | os.PathLike, scenario: Scenario | Iterable[Scenario] | None = None
+    model_path: str | os.PathLike,
+    scenario: Scenario | Iterable[Scenario] | None = None,
+    textures: bool = True,
 ) -> mujoco.MjModel:
     """The scene at ``model_path`` (its terrain variant if the scenario has terrain), with
-    the scenario's model edits applied."""
+    the scenario's model edits applied; ``textures=False``: without the render-only
+    textures (``terrain.without_textures``), the same physics in a fraction of the memory."""
     path = Path(model_path)
     if not path.exists():
         raise FileNotFoundError(f"model file not found: {path}")
@@ -45,7 +48,10 @@ def load_mj_model(
     terrains = [t for t in (p.terrain() for p in parts) if t is not None]
     if len(terrains) > 1:
         raise ScenarioError("more than one terrain in the scenario; choose one")
-    m = terrain_model(path, terrains[0]) if terrains else mujoco.MjModel.from_xml_path(str(path))
+    if terrains or not textures:
+        m = terrain_model(path, terrains[0] if terrains else None, textures=textures)
+    else:
+        m = mujoco.MjModel.from_xml_path(str(path))
     apply_to_mj_model(m, parts)
     return m
 

@@ -108,11 +108,33 @@ class TerrainSpec:
         spec.delete(floor)
 
 
-def terrain_model(model_path: str | os.PathLike, terrain: TerrainSpec) -> mujoco.MjModel:
-    """The scene at ``model_path`` with its floor replaced by ``terrain``, compiled."""
+def without_textures(spec: mujoco.MjSpec) -> mujoco.MjSpec:
+    """``spec`` with its textures deleted and its materials' texture slots emptied.
+
+    Textures are render-only (no physics or collision field reads them), yet they are most of a
+    scene's model: the committed skybox alone is 512 x 3072 x 3 bytes, 4.7 MB of the model's
+    5.1 MB buffer. Whoever keeps one ``MjModel`` per env (the C backend's per-episode models,
+    ``envs.episode_models``) compiles the physics-only scene and keeps 0.1 MB per env instead;
+    with textures, 8,192 envs would hold 42 GB."""
+    for tex in list(spec.textures):
+        spec.delete(tex)
+    for mat in spec.materials:
+        mat.textures = [""] * len(mat.textures)
+    return spec
+
+
+def terrain_model(
+    model_path: str | os.PathLike, terrain: TerrainSpec | None, textures: bool = True
+) -> mujoco.MjModel:
+    """The scene at ``model_path`` with its floor replaced by ``terrain`` (None: the scene's
+    own floor), compiled; ``textures=False`` leaves out the render-only textures
+    (:func:`without_textures`)."""
     path = Path(model_path)
     spec = mujoco.MjSpec.from_file(str(path))
-    terrain.add_to(spec)
+    if terrain is not None:
+        terrain.add_to(spec)
+    if not textures:
+        without_textures(spec)
     return spec.compile()
 
 
