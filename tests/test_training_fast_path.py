@@ -398,3 +398,32 @@ def test_train_records_come_from_swept_runs_and_render_in_the_benchmarks_page(tm
         record.build_record(tmp_path / "fast-s3", cache="cold")
     with pytest.raises(record.RecordError, match="cache must be"):
         record.build_record(tmp_path / "fast-s3", cache="hot")
+
+
+def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
+    """With Brax's evals off (the GPU presets' setting, also run on CPUs) Brax never calls
+    progress_fn at step 0; the first interval must still print its progress lines (a run
+    whose first interval is minutes long would otherwise say nothing until its end)."""
+    from scorpion_mjx.training.pointmass import PointMassEnv
+    from scorpion_mjx.training.presets import get_preset
+    from scorpion_mjx.training.runner import make_task, run_training
+
+    cfg = get_preset("smoke").replace(
+        env="pointmass", task={"episode_steps": 50}, num_envs=16, batch_size=16,
+        num_minibatches=4, unroll_length=10, num_timesteps=40_960, num_evals=3,
+        num_eval_envs=16, run_evals=False, evaluate=False, compile_cache="off",
+        progress_every_s=1e-9,
+    )  # fmt: skip
+    out = []
+
+    class Stream:
+        def write(self, text):
+            out.append(text)
+
+        def flush(self):
+            pass
+
+    run_training(cfg, run_dir=tmp_path / "run", env=PointMassEnv(make_task(cfg)), stream=Stream())
+    text = "".join(out)
+    first_eval = text.index("[eval 1/")
+    assert "training: step" in text[:first_eval], text

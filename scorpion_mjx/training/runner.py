@@ -593,6 +593,10 @@ def run_training(
         del make_policy
         if step <= 0:
             compile_log.mark(TRAINING_START)
+            if live is not None:
+                # The first interval starts here: Brax calls progress_fn(0) only after an
+                # initial eval, which it skips with run_evals=False.
+                live.start_interval(offset, min(offset + per_eval, total_target))
             return
         compile_log.mark(FIRST_EPOCH_END)
         if live is not None:
