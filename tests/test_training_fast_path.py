@@ -427,3 +427,19 @@ def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     text = "".join(out)
     first_eval = text.index("[eval 1/")
     assert "training: step" in text[:first_eval], text
+
+
+def test_the_learning_curve_of_a_run_without_brax_evals_says_so(tmp_path):
+    """progress.csv without eval columns (run_evals off) still gives a figure, without
+    matplotlib's empty-legend warning, that names where the curve is instead."""
+    import warnings
+
+    from scorpion_mjx.training.progress import plot_learning_curve
+
+    (tmp_path / "progress.csv").write_text(
+        "env_steps,wall_s,eval_return,final_distance_cm\n655360,300,,\n1310720,600,,\n"
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = plot_learning_curve(tmp_path)
+    assert out is not None and out.stat().st_size > 0

@@ -367,6 +367,13 @@ def plot_learning_curve(
     ax2.set_xlabel("env steps")
     ax2.set_ylabel("distance to waypoint (cm)")
     ax2.grid(alpha=0.3)
-    ax2.legend()
+    if ax2.get_lines():
+        ax2.legend()
+    if not ax1.get_lines() and not ax2.get_lines():
+        # run_evals off (the fast and robust presets): the curve is the criterion check's
+        # or the sweep's (evaluation.sweep RUN_DIR), not Brax's evals
+        for ax in (ax1, ax2):
+            ax.text(0.5, 0.5, "no Brax evals in this run\n(see its criterion check or sweep)",
+                    ha="center", va="center", transform=ax.transAxes, color="0.4")  # fmt: skip
     fig.suptitle(run_dir.name)
     return save_figure(fig, out or run_dir / PNG_NAME, dpi=100)
