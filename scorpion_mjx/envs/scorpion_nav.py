@@ -235,8 +235,7 @@ class ScorpionNav(brax_base.Env):
             if self.randomization is not None and self.randomization.edits_model:
                 from scorpion_mjx.envs.episode_models import EpisodeModels
 
-                # One model per env: their base leaves out the textures (4.7 MB of the
-                # committed scene's 5.1 MB; render-only), else 8,192 envs need 42 GB.
+                # one model per env, so their base leaves out the textures (episode_models)
                 physics_only = load_model(self.model_path, self.config, built, textures=False)
                 per_env = EpisodeModels(physics_only, self.randomization.items, self.robot)
             self.physics = MujocoPhysics(

@@ -145,6 +145,6 @@ __all__ = [
     "sample",
     "scenarios_from_uniforms",
     "terrain_model",
-    "without_textures",
     "uniforms_for",
+    "without_textures",
 ]
