@@ -8,6 +8,7 @@ tests.
 
 from __future__ import annotations
 
+import io
 import json
 import time
 from pathlib import Path
@@ -327,18 +328,10 @@ def test_a_run_stops_at_the_checkpoint_that_met_the_criterion(monkeypatch, tmp_p
         run_evals=False, criterion_check=True, stop_at_criterion=True, evaluate=False,
         compile_cache="off",
     )  # fmt: skip
-    out = []
-
-    class Stream:
-        def write(self, text):
-            out.append(text)
-
-        def flush(self):
-            pass
-
+    stream = io.StringIO()
     res = run_training(cfg, run_dir=tmp_path / "run", env=PointMassEnv(make_task(cfg)),
-                       stream=Stream())  # fmt: skip
-    text = "".join(out)
+                       stream=stream)  # fmt: skip
+    text = stream.getvalue()
     assert offered == [20_480, 40_960], text
     assert "met the criterion" in text and "[eval 4/" not in text
     assert Policy.load(res.policy_path).metadata["training_env_steps"] == 20_480
@@ -414,17 +407,9 @@ def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
         num_eval_envs=16, run_evals=False, evaluate=False, compile_cache="off",
         progress_every_s=1e-9,
     )  # fmt: skip
-    out = []
-
-    class Stream:
-        def write(self, text):
-            out.append(text)
-
-        def flush(self):
-            pass
-
-    run_training(cfg, run_dir=tmp_path / "run", env=PointMassEnv(make_task(cfg)), stream=Stream())
-    text = "".join(out)
+    stream = io.StringIO()
+    run_training(cfg, run_dir=tmp_path / "run", env=PointMassEnv(make_task(cfg)), stream=stream)
+    text = stream.getvalue()
     first_eval = text.index("[eval 1/")
     assert "training: step" in text[:first_eval], text
 

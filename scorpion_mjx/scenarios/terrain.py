@@ -111,11 +111,9 @@ class TerrainSpec:
 def without_textures(spec: mujoco.MjSpec) -> mujoco.MjSpec:
     """``spec`` with its textures deleted and its materials' texture slots emptied.
 
-    Textures are render-only (no physics or collision field reads them), yet they are most of a
-    scene's model: the committed skybox alone is 512 x 3072 x 3 bytes, 4.7 MB of the model's
-    5.1 MB buffer. Whoever keeps one ``MjModel`` per env (the C backend's per-episode models,
-    ``envs.episode_models``) compiles the physics-only scene and keeps 0.1 MB per env instead;
-    with textures, 8,192 envs would hold 42 GB."""
+    Textures are render-only (no physics or collision field reads them), yet the committed
+    skybox alone is 4.7 MB of the scene's 5.1 MB model: whoever keeps one ``MjModel`` per env
+    compiles without them (``envs.episode_models`` has the figures)."""
     for tex in list(spec.textures):
         spec.delete(tex)
     for mat in spec.materials:
