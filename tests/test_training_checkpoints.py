@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -210,3 +211,50 @@ def test_resume_drops_csv_rows_past_the_checkpoint(run_dir):
     # The checkpoint at 300 turned out damaged: resuming from 200 must not keep row 300.
     ProgressLogger(run_dir, total_steps=300, step_offset=200, tensorboard=False).close()
     assert [r["env_steps"] for r in read_csv(run_dir / CSV_NAME)] == [0, 100, 200]
+
+
+def test_without_brax_evals_every_interval_is_timed_and_recorded_on_resume_too(run_dir):
+    """Brax with ``run_evals=False`` never calls ``progress_fn(0)``: its first call follows the
+    first training interval. That call is an interval like the others (a row with env steps/s),
+    and on a resumed run it is new, not the repeat of the checkpoint's row a step-0 eval is."""
+    from scorpion_mjx.training.progress import CSV_NAME, ProgressLogger, read_csv
+
+    quiet = io.StringIO()
+    log = ProgressLogger(run_dir, total_steps=400, tensorboard=False, stream=quiet)
+    log.mark_training_start()  # Brax's initial policy_params_fn
+    for step in (100, 200):
+        log.mark_epoch_end()
+        log(step, {})
+    log.close()
+    resumed = ProgressLogger(
+        run_dir, total_steps=400, step_offset=200, tensorboard=False, stream=quiet
+    )
+    resumed.mark_training_start()
+    for step in (100, 200):
+        resumed.mark_epoch_end()
+        resumed(step, {})
+    resumed.close()
+    rows = read_csv(run_dir / CSV_NAME)
+    assert [r["env_steps"] for r in rows] == [100, 200, 300, 400]
+    assert all(r["env_steps_per_s"] is not None and r["env_steps_per_s"] > 0 for r in rows)
+    assert log.intervals == resumed.intervals == 2 and resumed.first_call_s is not None
+
+
+def test_a_step_0_eval_of_a_resumed_run_is_printed_not_recorded_again(run_dir):
+    from scorpion_mjx.training.progress import CSV_NAME, ProgressLogger, read_csv
+
+    quiet = io.StringIO()
+    log = ProgressLogger(run_dir, total_steps=200, tensorboard=False, stream=quiet)
+    for step in (0, 100):
+        log(step, {"eval/episode_reward": -1.0})
+    log.close()
+    resumed = ProgressLogger(
+        run_dir, total_steps=200, step_offset=100, tensorboard=False, stream=quiet
+    )
+    resumed(0, {"eval/episode_reward": -1.0})  # repeats the checkpoint at 100
+    resumed.mark_training_start()  # no effect after a step-0 eval
+    resumed.mark_epoch_end()
+    resumed(100, {"eval/episode_reward": -0.5})
+    resumed.close()
+    assert [r["env_steps"] for r in read_csv(run_dir / CSV_NAME)] == [0, 100, 200]
+    assert resumed.intervals == 1

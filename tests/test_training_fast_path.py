@@ -396,9 +396,11 @@ def test_train_records_come_from_swept_runs_and_render_in_the_benchmarks_page(tm
 def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     """With Brax's evals off (the GPU presets' setting, also run on CPUs) Brax never calls
     progress_fn at step 0; the first interval must still print its progress lines (a run
-    whose first interval is minutes long would otherwise say nothing until its end)."""
+    whose first interval is minutes long would otherwise say nothing until its end), and be a
+    row of progress.csv with its env steps/s, on a resumed run too."""
     from scorpion_mjx.training.pointmass import PointMassEnv
     from scorpion_mjx.training.presets import get_preset
+    from scorpion_mjx.training.progress import read_csv
     from scorpion_mjx.training.runner import make_task, run_training
 
     cfg = get_preset("smoke").replace(
@@ -412,6 +414,16 @@ def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     text = stream.getvalue()
     first_eval = text.index("[eval 1/")
     assert "training: step" in text[:first_eval], text
+    # ... and every interval, a resumed run's first included, is a timed row of progress.csv
+    # (no step-0 eval stands in for it)
+    longer = cfg.replace(num_timesteps=2 * cfg.num_timesteps)
+    run_training(longer, resume=tmp_path / "run", env=PointMassEnv(make_task(cfg)), stream=stream)
+    rows = read_csv(tmp_path / "run" / "progress.csv")
+    saved = sorted(
+        int(p.name) for p in (tmp_path / "run" / "checkpoints").iterdir() if p.name.isdigit()
+    )
+    assert [int(r["env_steps"]) for r in rows] == saved and len(saved) >= 4, (rows, saved)
+    assert all(r["env_steps_per_s"] is not None for r in rows), rows
 
 
 def test_the_learning_curve_of_a_run_without_brax_evals_says_so(tmp_path):

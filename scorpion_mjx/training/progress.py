@@ -1,7 +1,10 @@
 """Progress a person can follow: one line per eval, a CSV, TensorBoard scalars, a PNG.
 
 Timing. Brax's first ``progress_fn`` call (step 0) comes after env reset and the first eval
-were compiled and run; the training epoch is compiled inside the first training interval. JAX
+were compiled and run; the training epoch is compiled inside the first training interval. With
+Brax's evals off (``run_evals=False``) there is no step-0 call: the first interval then starts at
+Brax's initial ``policy_params_fn`` (``mark_training_start``) and its call is an interval like
+any other (trained, timed and recorded, on a resumed run too). JAX
 reports every trace, lowering and XLA compile through ``jax.monitoring``; ``CompileTimer``
 sums those durations, so compile time is reported apart from training time, and env steps/s
 are computed over training time alone (interval wall time minus compile time minus eval time).
@@ -167,6 +170,7 @@ class ProgressLogger:
         self.train_s = 0.0
         self.eval_s = 0.0
         self.trained_steps = 0
+        self.intervals = 0  # calls that followed training (every call but a step-0 eval)
         self.calls = 0
         self.first_call_s: float | None = None
         self.rows: list[dict[str, Any]] = []
@@ -199,6 +203,18 @@ class ProgressLogger:
         print(msg, file=self.stream, flush=True)
 
     # ------------------------------------------------------------------------------------
+    def mark_training_start(self) -> None:
+        """Call when Brax's training loop starts (its initial ``policy_params_fn``).
+
+        Where an initial eval already called ``progress_fn(0)`` this changes nothing. Without
+        one (``run_evals=False``) the first interval is timed from here, and the setup before
+        it (env reset, compiles, a resumed run's restore) is ``first_call_s``.
+        """
+        if self._last_step is None:
+            now = time.monotonic()
+            self.first_call_s = now - self.t0
+            self._last_t, self._last_step = now, 0
+
     def mark_epoch_end(self) -> None:
         """Call when a training epoch has returned (Brax's ``policy_params_fn``)."""
         self._epoch_end = time.monotonic()
@@ -208,7 +224,7 @@ class ProgressLogger:
         global_step = self.offset + int(step)
         self.calls += 1
         summary = summarize_eval(metrics)
-        first = self._last_step is None
+        first = self._last_step is None  # the initial (step-0) eval, not an interval
         eval_time = _num(metrics, "eval/epoch_eval_time") or 0.0
         epoch_end = self._epoch_end if self._epoch_end is not None else now - eval_time
         if first:
@@ -220,6 +236,7 @@ class ProgressLogger:
             train_time = max(window - self.timer.between(self._last_t, epoch_end), 1e-6)
             self.train_s += train_time
             self.trained_steps += d_steps
+            self.intervals += 1
             sps = d_steps / train_time
         # Eval time without its compile (the first eval compiles, and Brax's evaluator
         # recompiles once more when the params' sharding changes after the first epoch).
@@ -253,6 +270,12 @@ class ProgressLogger:
             )
         else:
             parts.append(f"{row['env_steps_per_s']:,.0f} env steps/s")
+            if self.intervals == 1 and self.calls == 1 and self.first_call_s is not None:
+                # no initial eval: say here what the step-0 line would have said
+                parts.append(
+                    f"setup {self.first_call_s:.1f}s before training, "
+                    f"compile {row['compile_s']:.1f}s"
+                )
         if row["eval_return"] is not None:
             std = row["eval_return_std"]
             parts.append(
@@ -281,7 +304,7 @@ class ProgressLogger:
 
     def eta_s(self, global_step: int) -> float:
         remaining = max(self.total_steps - global_step, 0)
-        remaining_evals = remaining / max(self.trained_steps / max(self.calls - 1, 1), 1)
+        remaining_evals = remaining / max(self.trained_steps / max(self.intervals, 1), 1)
         return self.estimate_s(remaining, remaining_evals)
 
     def _record(self, row: dict[str, Any], metrics: dict[str, Any], global_step: int) -> None:

@@ -593,6 +593,7 @@ def run_training(
         del make_policy
         if step <= 0:
             compile_log.mark(TRAINING_START)
+            logger.mark_training_start()
             if live is not None:
                 # The first interval starts here: Brax calls progress_fn(0) only after an
                 # initial eval, which it skips with run_evals=False.
@@ -707,6 +708,7 @@ def run_training(
         "wall_s": wall,
         "process_s": process_age_s(),
         "compile_s": timer.total_s,
+        # setup before training: to the step-0 eval's end, or (Brax evals off) to the loop's start
         "first_eval_s": logger.first_call_s or 0.0,
         "train_s": logger.train_s,
         "eval_s": logger.eval_s,
