@@ -241,6 +241,7 @@ def test_without_brax_evals_every_interval_is_timed_and_recorded_on_resume_too(r
 
 
 def test_a_step_0_eval_of_a_resumed_run_is_printed_not_recorded_again(run_dir):
+    """With Brax's evals on, a resumed run's step-0 eval repeats the checkpoint's row: kept once."""
     from scorpion_mjx.training.progress import CSV_NAME, ProgressLogger, read_csv
 
     quiet = io.StringIO()
