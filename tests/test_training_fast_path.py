@@ -398,6 +398,7 @@ def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     progress_fn at step 0; the first interval must still print its progress lines (a run
     whose first interval is minutes long would otherwise say nothing until its end), and be a
     row of progress.csv with its env steps/s, on a resumed run too."""
+    from scorpion_mjx.training.checkpoints import list_checkpoints
     from scorpion_mjx.training.pointmass import PointMassEnv
     from scorpion_mjx.training.presets import get_preset
     from scorpion_mjx.training.progress import read_csv
@@ -419,9 +420,7 @@ def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     longer = cfg.replace(num_timesteps=2 * cfg.num_timesteps)
     run_training(longer, resume=tmp_path / "run", env=PointMassEnv(make_task(cfg)), stream=stream)
     rows = read_csv(tmp_path / "run" / "progress.csv")
-    saved = sorted(
-        int(p.name) for p in (tmp_path / "run" / "checkpoints").iterdir() if p.name.isdigit()
-    )
+    saved = [int(p.name) for p in list_checkpoints(tmp_path / "run")]
     assert [int(r["env_steps"]) for r in rows] == saved and len(saved) >= 4, (rows, saved)
     assert all(r["env_steps_per_s"] is not None for r in rows), rows
 

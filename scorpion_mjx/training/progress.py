@@ -270,8 +270,8 @@ class ProgressLogger:
             )
         else:
             parts.append(f"{row['env_steps_per_s']:,.0f} env steps/s")
-            if self.intervals == 1 and self.calls == 1 and self.first_call_s is not None:
-                # no initial eval: say here what the step-0 line would have said
+            if self.calls == 1:
+                # an interval as the first call: no initial eval, so say what its line would have
                 parts.append(
                     f"setup {self.first_call_s:.1f}s before training, "
                     f"compile {row['compile_s']:.1f}s"
