@@ -44,6 +44,14 @@ class TaskConfig:
     claw_hold_angle: float = 0.0
     #: r_t = reward_per_cm * ||(x, y) - target|| with the distance in cm.
     reward_per_cm: float = -2e-3
+    #: Not the paper's (0 = its reward): a reward added on every step the base is within
+    #: ``reward_inside_cm`` of the target. The paper's reward is linear, so holding the waypoint
+    #: is worth only 0.002 per cm per step more than stopping just outside the criterion's
+    #: margin; under the robust draws that is small next to the noise of the returns
+    #: (docs/training.md). A bonus of 0.02 makes the inside worth as much as 10 cm.
+    reward_inside_bonus: float = 0.0
+    #: Radius (cm) of that bonus: the paper's criterion margin.
+    reward_inside_cm: float = 5.0
     #: One control step (s) and the episode length in control steps (50 s).
     control_dt: float = 0.1
     episode_steps: int = 500
@@ -68,6 +76,11 @@ class TaskConfig:
             )
         if self.episode_steps <= 0 or self.control_dt <= 0:
             raise ValueError("TaskConfig.episode_steps and control_dt must be positive")
+        if not (self.reward_inside_bonus >= 0 and self.reward_inside_cm > 0):
+            raise ValueError(
+                "TaskConfig.reward_inside_bonus must be >= 0 and reward_inside_cm > 0; got "
+                f"{self.reward_inside_bonus!r}, {self.reward_inside_cm!r}"
+            )
 
     @property
     def observation_size(self) -> int:
@@ -238,8 +251,13 @@ def action_fields(cfg: TaskConfig) -> tuple[ActionField, ...]:
 
 
 def reward(base_pos_m: Any, target_cm: Any, cfg: TaskConfig, xp: Any) -> Any:
-    """r_t = -2e-3 * ||(x, y)|| in cm, in the frame shifted to the waypoint (eq. 4)."""
-    return cfg.reward_per_cm * distance_cm(base_pos_m, target_cm, xp)
+    """r_t = -2e-3 * ||(x, y)|| in cm, in the frame shifted to the waypoint (eq. 4), plus
+    ``reward_inside_bonus`` within ``reward_inside_cm`` of it (0 by default: the paper's)."""
+    dist = distance_cm(base_pos_m, target_cm, xp)
+    r = cfg.reward_per_cm * dist
+    if cfg.reward_inside_bonus:
+        r = r + xp.where(dist < cfg.reward_inside_cm, cfg.reward_inside_bonus, 0.0)
+    return r
 
 
 def invalid_physics(qpos: Any, qvel: Any, base_quat: Any, cfg: TaskConfig, xp: Any) -> Any:

@@ -31,6 +31,27 @@ def test_reward_is_minus_2e3_per_cm_in_the_shifted_frame():
     assert task.reward(pos, np.array([30.0, -40.0]), CFG, np) == pytest.approx(0.0)
 
 
+def test_inside_bonus_is_off_by_default_and_added_only_inside_its_radius():
+    cfg = task.TaskConfig(reward_inside_bonus=0.02, reward_inside_cm=5.0)
+    target = np.zeros(2)
+    pos = np.array([[0.03, -0.04, 0.1], [0.0299, -0.0399, 0.1], [0.0, 0.0, 0.1]])  # 5, <5, 0 cm
+    dist = task.distance_cm(pos, target, np)
+    paper = task.reward(pos, target, CFG, np)
+    np.testing.assert_allclose(paper, -2e-3 * dist)
+    np.testing.assert_allclose(task.reward(pos, target, cfg, np), paper + [0.0, 0.02, 0.02])
+    np.testing.assert_allclose(
+        np.asarray(task.reward(jnp.asarray(pos), jnp.asarray(target), cfg, jnp)),
+        paper + [0.0, 0.02, 0.02],
+        rtol=1e-5,
+    )
+
+
+@pytest.mark.parametrize("values", [{"reward_inside_bonus": -0.1}, {"reward_inside_cm": 0.0}])
+def test_inside_bonus_rejects_a_negative_bonus_or_an_empty_radius(values):
+    with pytest.raises(ValueError, match="reward_inside"):
+        task.TaskConfig(**values)
+
+
 def test_observation_is_position_over_100_and_rpy():
     yaw = 0.7
     quat = task.yaw_to_quat(np.array(yaw), np)
