@@ -47,8 +47,8 @@ class TaskConfig:
     #: Not the paper's (0 = its reward): a reward added on every step the base is within
     #: ``reward_inside_cm`` of the target. The paper's reward is linear, so holding the waypoint
     #: is worth only 0.002 per cm per step more than stopping just outside the criterion's
-    #: margin; under the robust draws that is small next to the noise of the returns
-    #: (docs/training.md). A bonus of 0.02 makes the inside worth as much as 10 cm.
+    #: margin. A bonus of 0.02 makes the inside worth as much as 10 cm; under the robust draws
+    #: on a CPU it did not help (2026-12-18, docs/training.md), and no preset sets it.
     reward_inside_bonus: float = 0.0
     #: Radius (cm) of that bonus: the paper's criterion margin.
     reward_inside_cm: float = 5.0
