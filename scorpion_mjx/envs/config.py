@@ -10,6 +10,10 @@ BACKENDS: tuple[str, ...] = ("mjx", "mujoco")
 INTEGRATORS: tuple[str, ...] = ("euler", "implicitfast", "rk4")
 #: Constraint Jacobian layouts, by their MJCF names.
 JACOBIANS: tuple[str, ...] = ("dense", "sparse", "auto")
+#: Keys of the observation dict under ``EnvConfig.privileged_critic``: Brax PPO's default
+#: ``policy_obs_key``, and MuJoCo Playground's name for the critic's part.
+POLICY_OBS_KEY = "state"
+CRITIC_OBS_KEY = "privileged_state"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,6 +64,14 @@ class EnvConfig:
     substep_fusion: int | None = None
     #: Threads for the C MuJoCo backend (``mujoco.rollout``); None = ``os.cpu_count()``.
     nthread: int | None = None
+    #: An asymmetric actor-critic's observations: ``obs`` becomes ``{"state": the policy's
+    #: observation, "privileged_state": what only the critic sees}`` (Brax PPO's
+    #: ``policy_obs_key`` / ``value_obs_key``, MuJoCo Playground's convention). The critic's
+    #: part is the noise-free, drift-free observation, the base velocities, the episode's time
+    #: and, under a randomization, the episode's drawn uniforms: the world the return depends
+    #: on, which the policy cannot see (``ScorpionNav.privileged_observation``). Training only;
+    #: the shipped policy still reads the task's observation alone.
+    privileged_critic: bool = False
 
     def __post_init__(self) -> None:
         if len(self.target_cm) != 2:

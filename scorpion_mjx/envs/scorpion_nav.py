@@ -42,7 +42,7 @@ from brax.envs import base as brax_base
 from flax import struct
 
 from scorpion_mjx import scenarios, task
-from scorpion_mjx.envs.config import BACKENDS, EnvConfig
+from scorpion_mjx.envs.config import BACKENDS, CRITIC_OBS_KEY, POLICY_OBS_KEY, EnvConfig
 from scorpion_mjx.paths import scene_path
 
 HOME_KEYFRAME = "home"
@@ -51,6 +51,9 @@ BASE_BODY = "base"
 _EPISODE_WRAPPER_KEY = "episode_metrics"
 #: Key of the scenario's per-env state in ``info`` (control-path carry, episode model fields).
 SCENARIO_KEY = "scenario"
+#: Base velocities the critic sees: the free joint's linear (world frame, m/s) and angular
+#: (base frame, rad/s) velocity.
+_BASE_VELOCITIES = 6
 
 
 @struct.dataclass
@@ -258,8 +261,22 @@ class ScorpionNav(brax_base.Env):
         self.physics.model = value
 
     @property
-    def observation_size(self) -> int:
-        return self.task.observation_size
+    def observation_size(self) -> int | dict[str, tuple[int]]:
+        """The policy's observation size; with ``privileged_critic`` the shapes of both parts
+        (Brax's ``ObservationSize`` mapping)."""
+        if not self.config.privileged_critic:
+            return self.task.observation_size
+        return {
+            POLICY_OBS_KEY: (self.task.observation_size,),
+            CRITIC_OBS_KEY: (self.privileged_size,),
+        }
+
+    @property
+    def privileged_size(self) -> int:
+        """Entries of :meth:`privileged_observation`: the clean observation, the base's 6
+        velocities, the episode's time, and the randomization's uniforms (if any)."""
+        drawn = self.randomization.size if self.randomization is not None else 0
+        return self.task.observation_size + _BASE_VELOCITIES + 1 + drawn
 
     @property
     def action_size(self) -> int:
@@ -318,6 +335,50 @@ class ScorpionNav(brax_base.Env):
             key = jax.random.fold_in(noise_key, 7)
             obs = rnd.observation(u, obs, jax.random.normal(key, (rnd.noise_size,), obs.dtype), jnp)
         return obs
+
+    def privileged_observation(
+        self, pipeline_state: Any, target_cm: jax.Array, steps: Any, u: jax.Array | None = None
+    ) -> jax.Array:
+        """What the critic of an asymmetric actor-critic sees (``EnvConfig.privileged_critic``).
+
+        The return of a randomized episode depends on its world (a slope, a weak motor, the
+        friction), which the policy's observation does not show; a critic that cannot see it
+        either must fit every world's return with one number, and the advantages PPO learns
+        from carry that error. Here the critic gets the world: the task's observation of the
+        true pose (no noise, drift or scenario sensing), the base velocities, the fraction of
+        the episode gone (``steps`` taken / ``episode_steps``: the time limit ends the return)
+        and the episode's drawn uniforms ``u`` (every drawn parameter, as drawn). The policy
+        never reads it, so the exported policy needs none of it.
+        """
+        pos, quat = self.base_pose(pipeline_state)
+        clean = task.observation(pos, quat, target_cm, self.task, jnp)
+        a = self._vadr
+        vel = pipeline_state.qvel[..., a : a + _BASE_VELOCITIES].astype(clean.dtype)
+        time = jnp.asarray(steps, clean.dtype)[..., None] / float(self.task.episode_steps)
+        parts = [clean, vel, time]
+        if self.randomization is not None:
+            if u is None:
+                raise ValueError("a randomized env's privileged observation needs its draw u")
+            parts.append(jnp.asarray(u, clean.dtype))
+        return jnp.concatenate(parts, axis=-1)
+
+    def _observation(
+        self,
+        pipeline_state: Any,
+        target_cm: jax.Array,
+        noise_key: jax.Array | None,
+        u: jax.Array | None,
+        steps: Any,
+    ) -> Any:
+        """``State.obs``: the policy's observation, or with ``privileged_critic`` the dict of
+        it and the critic's."""
+        obs = self.observe(pipeline_state, target_cm, noise_key, u)
+        if not self.config.privileged_critic:
+            return obs
+        return {
+            POLICY_OBS_KEY: obs,
+            CRITIC_OBS_KEY: self.privileged_observation(pipeline_state, target_cm, steps, u),
+        }
 
     def _scenario_info(
         self, xy_cm: Any, yaw: Any, target_cm: Any, key: jax.Array | None = None
@@ -415,7 +476,7 @@ class ScorpionNav(brax_base.Env):
             u = info[SCENARIO_KEY].get("u")
         return State(
             pipeline_state=pipeline_state,
-            obs=self.observe(pipeline_state, target_cm, noise_key, u),
+            obs=self._observation(pipeline_state, target_cm, noise_key, u, zero),
             reward=zero,
             done=zero,
             metrics=self._metrics(pipeline_state, target_cm),
@@ -463,11 +524,12 @@ class ScorpionNav(brax_base.Env):
         noisy = self.signals.noise_size or (self.randomizer and self.randomizer.noise_size)
         key = jax.random.fold_in(info["rng"], 2) if noisy else None
         u = info.get(SCENARIO_KEY, {}).get("u")
-        return state.replace(obs=self.observe(state.pipeline_state, target, key, u), info=info)
+        obs = self._observation(state.pipeline_state, target, key, u, info["steps"])
+        return state.replace(obs=obs, info=info)
 
     def step(self, state: State, action: jax.Array) -> State:
         cfg = self.task
-        dtype = state.obs.dtype
+        dtype = state.reward.dtype
         action = jnp.asarray(action, dtype)
         clean, bad = task.sanitize_action(action, jnp)
         prev_pos, _ = self.base_pose(state.pipeline_state)
@@ -520,6 +582,7 @@ class ScorpionNav(brax_base.Env):
         target = info["target_cm"]
 
         steps = info["steps"]  # steps taken before this one
+        steps_before = steps
         owns_episode = _EPISODE_WRAPPER_KEY not in info
         penalty = task.termination_penalty(steps, cfg, jnp)
         paper_reward = task.reward(pos, target, cfg, jnp)
@@ -545,8 +608,12 @@ class ScorpionNav(brax_base.Env):
         )
         return state.replace(
             pipeline_state=ps,
-            obs=self.observe(
-                ps, target, noise_key, None if scenario is None else info[SCENARIO_KEY].get("u")
+            obs=self._observation(
+                ps,
+                target,
+                noise_key,
+                None if scenario is None else info[SCENARIO_KEY].get("u"),
+                jnp.where(invalid, 0.0, steps_before + 1),
             ),
             reward=reward.astype(dtype),
             done=done.astype(dtype),

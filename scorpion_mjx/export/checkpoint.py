@@ -42,6 +42,21 @@ def _get(tree: Any, key: str) -> Any:
     return getattr(tree, key)
 
 
+def _policy_part(normalizer: Any) -> Any:
+    """The policy's statistics of a normaliser: an asymmetric actor-critic's keeps one set per
+    observation key (``EnvConfig.privileged_critic``), of which the policy reads one."""
+    mean = _get(normalizer, "mean")
+    if not isinstance(mean, dict):
+        return normalizer
+    from scorpion_mjx.envs.config import POLICY_OBS_KEY
+
+    if POLICY_OBS_KEY not in mean:
+        raise PolicyFileError(
+            f"normaliser has observation keys {sorted(mean)}, none of them {POLICY_OBS_KEY!r}"
+        )
+    return {k: _get(normalizer, k)[POLICY_OBS_KEY] for k in ("mean", "std")}
+
+
 def policy_from_params(
     params: Any,
     *,
@@ -57,6 +72,7 @@ def policy_from_params(
     statistics even when the network does not use them, so they must not be exported then.
     """
     normalizer, policy_params = params[0], params[1]
+    normalizer = _policy_part(normalizer)
     layers = policy_params["params"] if "params" in policy_params else policy_params
     names = sorted((k for k in layers if k.startswith("hidden_")), key=lambda k: int(k[7:]))
     if not names or names != [f"hidden_{i}" for i in range(len(names))]:

@@ -99,3 +99,24 @@ def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[An
         for i, (k, b) in enumerate(zip(policy.kernels, policy.biases, strict=True))
     }
     return normalizer, {"params": layers}, None
+
+
+def with_critic_normaliser(
+    normalizer: Any, critic_size: int, *, policy_key: str, critic_key: str
+) -> Any:
+    """``normalizer`` (a policy file's, from :func:`restore_params_from_policy`) for an
+    asymmetric actor-critic run (``EnvConfig.privileged_critic``): Brax then keeps one set of
+    running statistics per observation key. The policy's part keeps the file's statistics;
+    the critic's starts at mean 0, std 1 with the same count (Brax keeps one count for the
+    whole tree), so it moves toward the critic inputs' statistics as the policy's does."""
+    import jax.numpy as jnp
+
+    dtype = normalizer.mean.dtype
+    count = float(normalizer.count.lo) + float(normalizer.count.hi) * 2.0**32
+    zeros = jnp.zeros((critic_size,), dtype)
+    ones = jnp.ones((critic_size,), dtype)
+    return normalizer.replace(
+        mean={policy_key: normalizer.mean, critic_key: zeros},
+        std={policy_key: normalizer.std, critic_key: ones},
+        summed_variance={policy_key: normalizer.summed_variance, critic_key: ones * count},
+    )

@@ -209,7 +209,7 @@ def _training_wrap_fn(on_env_steps: Any = None):
                 info["scenario"] = jax.tree.map(
                     where_done, fresh.info["scenario"], info["scenario"]
                 )
-            obs = where_done(fresh.obs, state.obs)
+            obs = jax.tree.map(where_done, fresh.obs, state.obs)  # a dict with a critic's part
             if on_env_steps is not None:
                 jax.debug.callback(functools.partial(on_env_steps, int(state.done.shape[0])))
             return state.replace(pipeline_state=pipeline_state, obs=obs, info=info)
@@ -224,6 +224,39 @@ def _training_wrap_fn(on_env_steps: Any = None):
         return ResamplingAutoResetWrapper(env)
 
     return wrap
+
+
+def _fit_restored_normaliser(
+    restore_params: Any, obs_size: Any, *, from_file: bool, source: Any
+) -> Any:
+    """``restore_params`` with a normaliser that fits the env's observation: a policy file's
+    gains the critic's part under ``privileged_critic``; a checkpoint of the other kind (one
+    trained with the critic's observation resumed without it, or the reverse) is refused."""
+    if restore_params is None:
+        return None
+    normalizer = restore_params[0]
+    mean = normalizer["mean"] if isinstance(normalizer, dict) else normalizer.mean
+    wants_dict = isinstance(obs_size, dict)
+    if wants_dict and from_file:
+        from scorpion_mjx.envs.config import CRITIC_OBS_KEY, POLICY_OBS_KEY
+        from scorpion_mjx.training.init_policy import with_critic_normaliser
+
+        normalizer = with_critic_normaliser(
+            normalizer,
+            obs_size[CRITIC_OBS_KEY][0],
+            policy_key=POLICY_OBS_KEY,
+            critic_key=CRITIC_OBS_KEY,
+        )
+        return (normalizer, *restore_params[1:])
+    if wants_dict != isinstance(mean, dict):
+        with_critic = "with" if isinstance(mean, dict) else "without"
+        now = "on" if wants_dict else "off"
+        raise ValueError(
+            f"--resume {source}: its checkpoint was trained {with_critic} the critic's own "
+            f"observation, and privileged_critic is {now} now; resume it with the setting it "
+            "was trained with (its config.json, env_config)"
+        )
+    return restore_params
 
 
 # ----------------------------------------------------------------------------------------
@@ -509,13 +542,32 @@ def run_training(
     if warmup is not None:
         log("MuJoCo Warp: building its CUDA modules in a background thread while JAX compiles")
     obs_size = env.observation_size
-    if obs_size != task.observation_size:
-        raise ValueError(f"env observation size {obs_size} != task's {task.observation_size}")
+    obs_keys = {}
+    if isinstance(obs_size, dict):
+        # an asymmetric actor-critic (EnvConfig.privileged_critic): the value network reads
+        # the critic's part, the policy (and so the exported policy.npz) the task's
+        from scorpion_mjx.envs.config import CRITIC_OBS_KEY, POLICY_OBS_KEY
+
+        obs_keys = {"policy_obs_key": POLICY_OBS_KEY, "value_obs_key": CRITIC_OBS_KEY}
+        log(
+            f"critic observation: {obs_size[CRITIC_OBS_KEY][0]} entries (privileged_critic: "
+            "the clean observation, base velocities, episode time, the episode's draw); the "
+            f"policy's: {obs_size[POLICY_OBS_KEY][0]}"
+        )
+    restore_params = _fit_restored_normaliser(
+        restore_params, obs_size, from_file=not restore_value_fn, source=resume
+    )
+    policy_obs_size = obs_size[POLICY_OBS_KEY][0] if obs_keys else obs_size
+    if policy_obs_size != task.observation_size:
+        raise ValueError(
+            f"env observation size {policy_obs_size} != task's {task.observation_size}"
+        )
     network_factory = functools.partial(
         ppo_networks.make_ppo_networks,
         policy_hidden_layer_sizes=tuple(cfg.policy_hidden_sizes),
         value_hidden_layer_sizes=tuple(cfg.value_hidden_sizes),
         activation=ACTIVATION[cfg.activation],
+        **obs_keys,
     )
     network_config = ppo_checkpoint.network_config(
         observation_size=obs_size,
