@@ -117,7 +117,7 @@ def _tiny(tmp_path, **changes):
 def test_tiny_asymmetric_runs_export_the_policy_alone_and_refuse_a_mixed_resume(tmp_path):
     """From scratch and from the shipped policy (its normaliser gains the critic's part): PPO
     runs, the exported policy reads the task's observation only, the checkpoint exports the
-    same policy, and resuming it without the critic's observation is refused."""
+    same policy; resuming it without the critic's observation is refused, with it continues."""
     from scorpion_mjx.export.checkpoint import policy_from_checkpoint
     from scorpion_mjx.policy import Policy
     from scorpion_mjx.training.runner import run_training
@@ -141,3 +141,6 @@ def test_tiny_asymmetric_runs_export_the_policy_alone_and_refuse_a_mixed_resume(
     off = _tiny(tmp_path, num_timesteps=160, env_config={"privileged_critic": False})
     with pytest.raises(ValueError, match="trained with the critic's own observation"):
         run_training(off, resume=tmp_path / "scratch")
+    resumed = run_training(_tiny(tmp_path, num_timesteps=160), resume=tmp_path / "scratch")
+    assert resumed.env_steps == 160
+    assert Policy.load(resumed.policy_path).observation_size == n

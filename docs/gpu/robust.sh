@@ -17,11 +17,14 @@
 # needs no GPU; run it on a CPU host with the policy that comes back (docs/evaluation_scenarios.md).
 #
 # Usage (after call 1, carry .gpuwB): TOTAL=570 bash docs/gpu/robust.sh   and again within 30 s
-# until chain.log says "table done". SEED=1 for another training seed.
+# until chain.log says "table done". SEED=1 for another training seed. TRAIN_ARGS adds options
+# to the first call's train.py (a resumed run keeps them: config.json), e.g.
+# TRAIN_ARGS="--env-config privileged_critic=true" (the asymmetric critic, docs/training.md);
+# pair it with another RUN_NAME so the two runs keep apart.
 source docs/gpu/lib.sh
 SEED=${SEED:-0}
-RUN=runs/robust-s$SEED
-TABLE_DIR=runs/robust-s$SEED-table
+RUN=runs/${RUN_NAME:-robust}-s$SEED
+TABLE_DIR=$RUN-table
 BULLET_SCENARIOS=${BULLET_SCENARIOS:-nominal,friction,payload,lost_foot_left1,weak_motor_left,noise,latency}
 
 finished() {  # the run has trained its whole budget: policy.npz at the target env steps
@@ -48,8 +51,9 @@ if ! finished >> "$R/chain.log" 2>&1; then
     step robust-train "$budget" python train.py --resume "$RUN" --max-wall-s $(( budget - 75 ))
   else
     cold robust
+    # shellcheck disable=SC2086  # TRAIN_ARGS is a list of options
     step robust-train "$budget" python train.py --preset robust --seed "$SEED" --run-dir "$RUN" \
-      --max-wall-s $(( budget - 75 ))
+      --max-wall-s $(( budget - 75 )) ${TRAIN_ARGS:-}
   fi
   save_run
   finished >> "$R/chain.log" 2>&1 || log "run not finished: call again within 30 s to continue it"
