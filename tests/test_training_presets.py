@@ -24,7 +24,7 @@ def test_presets_valid_and_paper_values(name):
     cfg.validate(device_count=1)
     assert cfg.preset == name
     # the paper's learning rate, but for the fine-tune of an already trained policy
-    assert cfg.learning_rate == (3e-4 if name == "robust_cpu" else 1e-3)
+    assert cfg.learning_rate == 1e-3
     assert cfg.discounting == 0.99 and cfg.entropy_cost == 5e-4
     assert cfg.policy_hidden_sizes == (128, 64) and cfg.value_hidden_sizes == (128, 64)
     assert cfg.activation == "tanh"
@@ -87,7 +87,7 @@ def test_cli_help_lists_every_option():
     for f in dataclasses.fields(TrainConfig):
         if f.name != "preset":
             assert "--" + f.name.replace("_", "-") in text, f.name
-    assert "paper: 8192; fast: 8192; robust: 8192; robust_cpu: 64; cpu: 64; smoke: 32" in " ".join(
+    assert "paper: 8192; fast: 8192; robust: 8192; robust_cpu: 8192; cpu: 64; smoke: 32" in " ".join(
         text.split()
     )
 

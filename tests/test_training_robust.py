@@ -46,14 +46,16 @@ def test_robust_preset_is_fast_with_the_scenarios_drawn():
     assert all(PRESETS[p].randomization is None for p in ("paper", "fast", "cpu", "smoke"))
 
 
-def test_robust_cpu_preset_fine_tunes_the_shipped_policy_on_c_mujoco():
-    from scorpion_mjx.policy import Policy
+def test_robust_cpu_preset_is_robust_on_c_mujoco_with_its_critic():
     from scorpion_mjx.training.presets import ROBUST_CPU_BUDGET_ENV_STEPS
 
-    cpu, robust, rcpu = get_preset("cpu"), get_preset("robust"), get_preset("robust_cpu")
-    for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
-        assert getattr(rcpu, name) == getattr(cpu, name), name
-    assert robust.randomization == rcpu.randomization == "robust_climbable"
+    robust, rcpu = get_preset("robust"), get_preset("robust_cpu")
+    same = ("task", "env_config", "num_envs", "unroll_length", "batch_size", "num_minibatches")
+    for name in (*same, "num_updates_per_batch", "learning_rate", "randomization"):
+        assert getattr(rcpu, name) == getattr(robust, name), name
+    assert rcpu.backend == "mujoco" and robust.backend == "mjx"
+    assert robust.env_config["privileged_critic"] is True
+    assert robust.randomization == "robust_climbable"
     # the same draws but for the slopes, kept to what the mechanism can climb
     full, climb = sc.get_randomization("robust").items, sc.get_randomization("robust_climbable")
     assert [i.scenario for i in full] == [i.scenario for i in climb.items]
@@ -63,11 +65,12 @@ def test_robust_cpu_preset_fine_tunes_the_shipped_policy_on_c_mujoco():
         else:
             assert a == b
     assert rcpu.num_timesteps == ROBUST_CPU_BUDGET_ENV_STEPS
-    assert steps_layout(rcpu)["total_env_steps"] == ROBUST_CPU_BUDGET_ENV_STEPS
-    shipped = Policy.load(rcpu.init_policy)
-    assert shipped.task_config["observation"] == rcpu.task["observation"]
+    layout = steps_layout(rcpu)
+    assert layout["total_env_steps"] == ROBUST_CPU_BUDGET_ENV_STEPS
+    assert layout["env_steps_per_eval"] == steps_layout(robust)["env_steps_per_eval"]
+    assert not rcpu.criterion_check  # its workers would take the two cores from training
     rcpu.validate()
-    assert all(PRESETS[p].init_policy is None for p in PRESETS if p != "robust_cpu")
+    assert all(PRESETS[p].init_policy is None for p in PRESETS)
 
 
 def test_config_round_trip_and_command_line_keep_the_randomization(capsys):

@@ -55,27 +55,24 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     controller (the constant's comment has the heading baseline's figures), and the slope
     target is the steepest the baseline climbs; a choice, not compared in a run. The budget,
     ``ROBUST_BUDGET_ENV_STEPS``, is three times ``fast``'s (60.9M env steps in 93 intervals); a
-    guess, not a measurement: no GPU robust run has been made yet. Each checkpoint is checked
+    guess, not a measurement: no GPU robust run has been made yet. Its critic sees the drawn
+    world (``EnvConfig.privileged_critic``: an asymmetric actor-critic; the policy reads the
+    task's observation alone): in this layout on a CPU (C MuJoCo, seed 0, 2026-12-18) it took
+    the run from 0-1 / 25 nominal at every checkpoint to 11.8M env steps without it to 25 / 25
+    from 7.86M with it (docs/training.md). Each checkpoint is checked
     against the nominal criterion as the run goes, but the run does not stop there (nominal
     success says nothing about the scenarios); ``evaluate.py --scenarios all`` on its
     checkpoints picks (docs/training.md, "Robust training").
-``robust_cpu`` — ``robust`` for a machine without a GPU: the shipped nominal policy
-    (``models/policies/scorpion_ppo.npz``, ``init_policy``; its value network is not in the
-    file and starts fresh) fine-tuned under per-episode draws on the ``mujoco`` (C MuJoCo)
-    backend, each env on its own C model (``envs.episode_models``), in
-    the ``cpu`` preset's layout. Training from scratch under the draws is out of reach of two
-    cores (the nominal task alone took 3.84M env steps, 83 min, on this layout; 12.29M env
-    steps from scratch under the draws peaked at 13 / 25 nominal, 2026-12-18,
-    docs/training.md); starting from a policy that already walks to the waypoint leaves the run
-    only the new worlds to learn. The draws are ``robust``'s (``robust_climbable``) and the
-    learning rate 3e-4: a first fine-tune under ``--randomization robust`` (slopes to 15 deg)
-    at the paper's 1e-3 lost the policy's precision at the waypoint (nominal 4 / 12 of a
-    12-start check after 2.05M env steps, final error 9.5 cm; docs/training.md). Measured on
-    the 2-core CPU (2026-12-17): 1,590-2,220 env steps/s with the draws; of its budget (8.19M
-    env steps in 16 intervals) a 63-minute wall budget trained 6.14M, and the result was not
-    robust (nominal 21 / 25; docs/training.md). The nominal criterion is not checked as it
-    goes (its worker processes would take the cores from training); the scenario table judges
-    the result.
+``robust_cpu`` — ``robust`` for a machine without a GPU: the same layout (8,192 envs, 163,840
+    env steps per update), draws and asymmetric critic on the ``mujoco`` (C MuJoCo) backend,
+    each env on its own C model (``envs.episode_models``), for 11.1M env steps (17 intervals).
+    Measured on the 2-core CPU (2026-12-18, seed 0, docs/training.md): 4,731 s, 2,367 env
+    steps/s; the nominal criterion met at 7.86M env steps (3,523 s), 23 and 24 / 25 on the
+    unseen start seeds. The nominal criterion is not checked as it goes (its worker processes
+    would take the cores from training); ``evaluation.sweep`` and the scenario table judge the
+    checkpoints afterwards. Until 2026-12-18 this preset fine-tuned the shipped policy in the
+    ``cpu`` layout (learning rate 3e-4, 8.19M env steps); that run lost nominal precision and
+    was not robust (21 / 25 nominal; docs/training.md keeps it and its command).
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
@@ -103,8 +100,6 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
-from scorpion_mjx.paths import models_dir
 
 BACKENDS = ("mjx", "mujoco")
 ENVS = ("scorpion", "pointmass")
@@ -334,9 +329,10 @@ _PAPER = TrainConfig(preset="paper")
 #: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
 #: measured what it needs yet (docs/training.md).
 ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
-#: The ``robust_cpu`` preset's budget: 800 updates of 10,240 env steps in 16 intervals, 65-85
-#: minutes on 2 CPU cores at the 1,600-2,200 env steps/s measured with the draws (2026-12-17).
-ROBUST_CPU_BUDGET_ENV_STEPS = 8_192_000
+#: The ``robust_cpu`` preset's budget: 17 intervals of 655,360 env steps (68 updates of the
+#: robust layout), what the measured run trained in 4,731 s on 2 CPU cores (2,367 env steps/s,
+#: 2026-12-18); it met the nominal criterion at 7.86M (docs/training.md).
+ROBUST_CPU_BUDGET_ENV_STEPS = 17 * 655_360
 
 PRESETS: dict[str, TrainConfig] = {
     # Full run on one GPU (see the module docstring for the numbers behind the layout).
@@ -361,6 +357,9 @@ PRESETS: dict[str, TrainConfig] = {
     "robust": _PAPER.replace(
         preset="robust",
         task={"observation": "heading_frame"},
+        # the critic sees the drawn world (module docstring): measured 0-1 / 25 without it,
+        # 25 / 25 nominal from 7.9M env steps with it (this layout on a CPU, 2026-12-18)
+        env_config={"privileged_critic": True},
         batch_size=256,
         num_minibatches=32,
         # slopes to 8 deg: what the mechanism climbs (module docstring)
@@ -373,22 +372,21 @@ PRESETS: dict[str, TrainConfig] = {
         criterion_check=True,
         stop_at_criterion=False,
     ),
-    # The shipped nominal policy fine-tuned under the robust draws on 2 CPU cores (docstring).
+    # The robust preset on C MuJoCo for 2 CPU cores, its layout and critic (docstring).
     "robust_cpu": _PAPER.replace(
         preset="robust_cpu",
         backend="mujoco",
         task={"observation": "heading_frame"},
+        env_config={"privileged_critic": True},
+        batch_size=256,
+        num_minibatches=32,
         randomization="robust_climbable",
-        learning_rate=3e-4,
-        init_policy=str(models_dir() / "policies" / "scorpion_ppo.npz"),
         num_timesteps=ROBUST_CPU_BUDGET_ENV_STEPS,
-        num_envs=64,
-        unroll_length=20,
-        batch_size=64,
-        num_minibatches=8,
-        num_updates_per_batch=4,
-        num_evals=17,
-        num_eval_envs=32,
+        num_evals=ROBUST_CPU_BUDGET_ENV_STEPS // 655_360 + 1,
+        run_evals=False,
+        # the criterion's worker processes would take the two cores from training; the sweep
+        # (evaluation.sweep) and the scenario table judge the checkpoints afterwards
+        criterion_check=False,
     ),
     # ~1 hour on 2 CPU cores, C MuJoCo backend.
     "cpu": _PAPER.replace(

@@ -551,8 +551,9 @@ def run_training(
         obs_keys = {"policy_obs_key": POLICY_OBS_KEY, "value_obs_key": CRITIC_OBS_KEY}
         log(
             f"critic observation: {obs_size[CRITIC_OBS_KEY][0]} entries (privileged_critic: "
-            "the clean observation, base velocities, episode time, the episode's draw); the "
-            f"policy's: {obs_size[POLICY_OBS_KEY][0]}"
+            "the clean observation, base velocities, episode time"
+            + (", the episode's draw" if cfg.randomization is not None else "")
+            + f"); the policy's: {obs_size[POLICY_OBS_KEY][0]}"
         )
     restore_params = _fit_restored_normaliser(
         restore_params, obs_size, from_file=not restore_value_fn, source=resume
