@@ -87,9 +87,8 @@ def test_cli_help_lists_every_option():
     for f in dataclasses.fields(TrainConfig):
         if f.name != "preset":
             assert "--" + f.name.replace("_", "-") in text, f.name
-    assert "paper: 8192; fast: 8192; robust: 8192; robust_cpu: 8192; cpu: 64; smoke: 32" in " ".join(
-        text.split()
-    )
+    envs = "paper: 8192; fast: 8192; robust: 8192; robust_cpu: 8192; cpu: 64; smoke: 32"
+    assert envs in " ".join(text.split())
 
 
 def test_cli_overrides_apply():
