@@ -19,8 +19,9 @@
 # Usage (after call 1, carry .gpuwB): TOTAL=570 bash docs/gpu/robust.sh   and again within 30 s
 # until chain.log says "table done". SEED=1 for another training seed. TRAIN_ARGS adds options
 # to the first call's train.py (a resumed run keeps them: config.json), e.g.
-# TRAIN_ARGS="--env-config privileged_critic=true" (the asymmetric critic, docs/training.md);
-# pair it with another RUN_NAME so the two runs keep apart.
+# TRAIN_ARGS="--env-config privileged_critic=false" RUN_NAME=robust-plain-critic (the preset's
+# critic without its own observation, the ablation of docs/training.md); give such a run its
+# own RUN_NAME so the two runs keep apart.
 source docs/gpu/lib.sh
 SEED=${SEED:-0}
 RUN=runs/${RUN_NAME:-robust}-s$SEED
