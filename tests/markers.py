@@ -4,6 +4,11 @@ import importlib.util
 
 import pytest
 
+from scorpion_mjx.paths import scene_path
+
+#: Tests that step the real scorpion scene (``models/``), not the tests' stand-in.
+needs_scene = pytest.mark.skipif(not scene_path().exists(), reason="needs the scorpion scene")
+
 #: Tests of MJX's MuJoCo Warp implementation: run where warp-lang is installed (``.[warp]``;
 #: it runs, slowly, on a CPU too), skipped in CI, which installs it not.
 needs_warp = pytest.mark.skipif(

@@ -12,12 +12,11 @@ import copy
 
 import numpy as np
 import pytest
+from markers import needs_scene
 
 from scorpion_mjx import scenarios as sc
 from scorpion_mjx.envs.episode_models import EpisodeModels
 from scorpion_mjx.paths import scene_path
-
-needs_scene = pytest.mark.skipif(not scene_path().exists(), reason="needs the scorpion scene")
 
 FIELDS = ("geom_friction", "opt.gravity", "body_mass", "body_ipos", "site_pos", "actuator_gainprm")
 

@@ -4,23 +4,15 @@ not change; resuming across the setting is refused with a reason."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
+from markers import needs_scene
+from tiny_runs import tiny_run_config
 
 from scorpion_mjx import task as task_math
 from scorpion_mjx.envs.config import CRITIC_OBS_KEY, POLICY_OBS_KEY, EnvConfig
-from scorpion_mjx.envs.scorpion_nav import default_model_path
 from scorpion_mjx.training.presets import get_preset
 
-try:
-    default_model_path()
-    HAVE_SCENE = True
-except FileNotFoundError:
-    HAVE_SCENE = False
-
-needs_scene = pytest.mark.skipif(not HAVE_SCENE, reason="no scene model")
 SHIPPED = "models/policies/scorpion_ppo.npz"
 
 
@@ -94,22 +86,9 @@ def test_a_normaliser_without_the_policys_key_is_refused():
 
 
 def _tiny(tmp_path, **changes):
-    values = dict(
-        backend="mujoco",
-        env_config={"privileged_critic": True},
-        num_envs=4,
-        batch_size=4,
-        num_minibatches=2,
-        unroll_length=5,
-        num_timesteps=80,
-        num_evals=2,
-        criterion_check=False,
-        evaluate=False,
-        compile_cache="off",
-        progress_every_s=None,
-        runs_root=str(tmp_path),
-    )
-    return dataclasses.replace(get_preset("robust"), **{**values, **changes})
+    """The robust preset on C MuJoCo with the critic's observation, cut to a tiny run."""
+    critic = {"backend": "mujoco", "env_config": {"privileged_critic": True}}
+    return tiny_run_config(get_preset("robust"), tmp_path, **{**critic, **changes})
 
 
 @needs_scene

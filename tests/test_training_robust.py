@@ -8,12 +8,12 @@ env steps with. Only the two tests that compile an MJX step are slow.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 
 import numpy as np
 import pytest
-from markers import needs_warp
+from markers import needs_scene, needs_warp
+from tiny_runs import tiny_run_config
 
 from scorpion_mjx import scenarios as sc
 from scorpion_mjx.paths import scene_path
@@ -25,8 +25,6 @@ from scorpion_mjx.training.presets import (
     get_preset,
 )
 from scorpion_mjx.training.runner import steps_layout
-
-needs_scene = pytest.mark.skipif(not scene_path().exists(), reason="needs the scorpion scene")
 
 
 # ----------------------------------------------------------------------- config and preset
@@ -300,20 +298,7 @@ def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path, quick_co
     from scorpion_mjx.policy import Policy
     from scorpion_mjx.training.runner import run_training
 
-    cfg = dataclasses.replace(
-        get_preset("robust"),
-        num_envs=4,
-        batch_size=4,
-        num_minibatches=2,
-        unroll_length=5,
-        num_timesteps=80,
-        num_evals=2,
-        criterion_check=False,
-        evaluate=False,
-        compile_cache="off",
-        progress_every_s=None,
-        runs_root=str(tmp_path),
-    )
+    cfg = tiny_run_config(get_preset("robust"), tmp_path)
     result = run_training(cfg, run_dir=tmp_path / "run")
     assert result.env_steps == 80 and result.policy_path is not None
     record = json.loads((tmp_path / "run" / "config.json").read_text())

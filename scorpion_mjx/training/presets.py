@@ -329,10 +329,33 @@ _PAPER = TrainConfig(preset="paper")
 #: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
 #: measured what it needs yet (docs/training.md).
 ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
+#: Env steps between the checkpoints of ``fast``, ``robust`` and ``robust_cpu``: 4 updates of
+#: their 163,840 env steps.
+CHECKPOINT_ENV_STEPS = 655_360
 #: The ``robust_cpu`` preset's budget: 17 intervals of 655,360 env steps (68 updates of the
 #: robust layout), what the measured run trained in 4,731 s on 2 CPU cores (2,367 env steps/s,
 #: 2026-12-18); it met the nominal criterion at 7.86M (docs/training.md).
-ROBUST_CPU_BUDGET_ENV_STEPS = 17 * 655_360
+ROBUST_CPU_BUDGET_ENV_STEPS = 17 * CHECKPOINT_ENV_STEPS
+
+#: The fast preset with the scenarios drawn per episode (module docstring).
+_ROBUST = _PAPER.replace(
+    preset="robust",
+    task={"observation": "heading_frame"},
+    # the critic sees the drawn world (module docstring): measured 0-1 / 25 without it,
+    # 25 / 25 nominal from 7.9M env steps with it (this layout on a CPU, 2026-12-18)
+    env_config={"privileged_critic": True},
+    batch_size=256,
+    num_minibatches=32,
+    # slopes to 8 deg: what the mechanism climbs (module docstring)
+    randomization="robust_climbable",
+    num_timesteps=ROBUST_BUDGET_ENV_STEPS,
+    num_evals=94,
+    run_evals=False,
+    # The nominal criterion is checked as the run goes (a progress signal) but does not
+    # end it: meeting it nominally says nothing about the scenarios.
+    criterion_check=True,
+    stop_at_criterion=False,
+)
 
 PRESETS: dict[str, TrainConfig] = {
     # Full run on one GPU (see the module docstring for the numbers behind the layout).
@@ -353,37 +376,13 @@ PRESETS: dict[str, TrainConfig] = {
         criterion_check=True,
         stop_at_criterion=True,
     ),
-    # The fast preset with the scenarios drawn per episode (module docstring).
-    "robust": _PAPER.replace(
-        preset="robust",
-        task={"observation": "heading_frame"},
-        # the critic sees the drawn world (module docstring): measured 0-1 / 25 without it,
-        # 25 / 25 nominal from 7.9M env steps with it (this layout on a CPU, 2026-12-18)
-        env_config={"privileged_critic": True},
-        batch_size=256,
-        num_minibatches=32,
-        # slopes to 8 deg: what the mechanism climbs (module docstring)
-        randomization="robust_climbable",
-        num_timesteps=ROBUST_BUDGET_ENV_STEPS,
-        num_evals=94,
-        run_evals=False,
-        # The nominal criterion is checked as the run goes (a progress signal) but does not
-        # end it: meeting it nominally says nothing about the scenarios.
-        criterion_check=True,
-        stop_at_criterion=False,
-    ),
-    # The robust preset on C MuJoCo for 2 CPU cores, its layout and critic (docstring).
-    "robust_cpu": _PAPER.replace(
+    "robust": _ROBUST,
+    # The robust preset on C MuJoCo for 2 CPU cores: its layout, draws and critic (docstring).
+    "robust_cpu": _ROBUST.replace(
         preset="robust_cpu",
         backend="mujoco",
-        task={"observation": "heading_frame"},
-        env_config={"privileged_critic": True},
-        batch_size=256,
-        num_minibatches=32,
-        randomization="robust_climbable",
         num_timesteps=ROBUST_CPU_BUDGET_ENV_STEPS,
-        num_evals=ROBUST_CPU_BUDGET_ENV_STEPS // 655_360 + 1,
-        run_evals=False,
+        num_evals=ROBUST_CPU_BUDGET_ENV_STEPS // CHECKPOINT_ENV_STEPS + 1,
         # the criterion's worker processes would take the two cores from training; the sweep
         # (evaluation.sweep) and the scenario table judge the checkpoints afterwards
         criterion_check=False,
