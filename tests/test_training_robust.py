@@ -245,6 +245,67 @@ def test_sensing_draws_act_per_env_like_the_fixed_scenarios():
     )
 
 
+def test_robust_faults_is_robust_climbable_with_more_drive_faults():
+    """Same items as ``robust_climbable`` but for the fault shares, plus one dead band on both
+    motors drawn to 1.2 rad/s (past the table's 1.0)."""
+    from scorpion_mjx.scenarios import per_episode as pe
+
+    climb = sc.get_randomization("robust_climbable").items
+    faults = sc.get_randomization("robust_faults").items
+    assert len(faults) == len(climb) + 1
+    for a, b in zip(climb, faults, strict=False):
+        assert a.scenario == b.scenario and a.ranges == b.ranges
+        if a.scenario.name == "weak_motor":
+            assert (a.probability, b.probability) == (0.15, pe.FAULTS_WEAK_MOTOR_PROBABILITY)
+        elif a.scenario.name == "lost_foot":
+            assert (a.probability, b.probability) == (0.04, pe.FAULTS_LOST_FOOT_PROBABILITY)
+        else:
+            assert a.probability == b.probability
+    dead = faults[-1]
+    assert dead.scenario == sc.MotorDeadband(side="both")
+    assert dead.ranges == {"rad_s": (0.0, 1.2)} and dead.probability == 0.2
+
+
+@needs_scene
+def test_drawn_dead_band_acts_like_the_fixed_scenario():
+    """``robust_faults``'s dead band, drawn per env on the C backend: an env whose coin gave
+    it the band steps exactly as ``MotorDeadband(side="both", rad_s=drawn)``; one without as
+    the nominal env; and the band mattered (small commands)."""
+    import jax
+    import jax.numpy as jnp
+
+    from scorpion_mjx.envs import make_env
+
+    r = sc.Randomization("test", (sc.get_randomization("robust_faults").items[-1],))
+    env = make_env("mujoco", randomization=r)
+    # two envs: one drawn a band wider than every command below (<= 0.3 x 3.5 rad/s = 1.05),
+    # one drawn none; the pool's resets say which key drew what
+    pool = jax.random.split(jax.random.PRNGKey(0), 512)
+    u = np.asarray(jax.jit(jax.vmap(env.reset))(pool).info["scenario"]["u"])
+    band, on = u[:, 0] * 1.2, u[:, 1] < 0.2
+    wide = on & (band > 1.1)
+    assert wide.any() and (~on).any(), u
+    pick = np.array([int(np.argmax(wide)), int(np.argmax(~on))])
+    keys = pool[pick]
+    actions = jnp.array([[0.2, 0.25, 0.0], [0.3, -0.2, 0.0], [0.25, 0.3, 0.0]])
+
+    def run(e, ks):
+        s = jax.jit(jax.vmap(e.reset))(ks)
+        step = jax.jit(jax.vmap(e.step))
+        for a in actions:
+            s = step(s, jnp.tile(a, (ks.shape[0], 1)))
+        return s
+
+    state = run(env, keys)
+    nominal = run(make_env("mujoco"), keys)
+    dead = sc.MotorDeadband(side="both", rad_s=float(band[pick[0]]))
+    banded = run(make_env("mujoco", scenario=dead), keys[:1])
+    qpos = np.asarray(state.pipeline_state.qpos)
+    np.testing.assert_allclose(qpos[0], banded.pipeline_state.qpos[0], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(qpos[1], nominal.pipeline_state.qpos[1], rtol=1e-5, atol=1e-6)
+    assert not np.allclose(qpos[0], nominal.pipeline_state.qpos[0])
+
+
 # ------------------------------------------------------------------------------- slow
 @pytest.fixture
 def quick_compile():

@@ -27,6 +27,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from scorpion_mjx.scenarios.base import CONTROL_ORDER, Scenario, ScenarioError
+from scorpion_mjx.scenarios.faults import LostFoot, MotorDeadband, WeakMotor
 from scorpion_mjx.scenarios.fields import JaxFields, RobotIndex
 from scorpion_mjx.scenarios.randomize import (
     DEFAULT_RANDOMIZATION,
@@ -252,6 +253,37 @@ CLIMBABLE_RANDOMIZATION: tuple[Uniform, ...] = _climbable(
     DEFAULT_RANDOMIZATION + SENSING_RANDOMIZATION
 )
 
+#: Shares of episodes with a drive fault in ``FAULTS_RANDOMIZATION`` (see there).
+FAULTS_WEAK_MOTOR_PROBABILITY = 0.25
+FAULTS_LOST_FOOT_PROBABILITY = 0.06
+FAULTS_DEADBAND_PROBABILITY = 0.2
+#: The widest dead band drawn (rad/s of crank speed; the table's row is 1.0 on one side).
+FAULTS_DEADBAND_RAD_S = 1.2
+
+
+def _more_faults(items: tuple[Uniform, ...]) -> tuple[Uniform, ...]:
+    out = []
+    for item in items:
+        if isinstance(item.scenario, WeakMotor):
+            item = dataclasses.replace(item, probability=FAULTS_WEAK_MOTOR_PROBABILITY)
+        elif isinstance(item.scenario, LostFoot):
+            item = dataclasses.replace(item, probability=FAULTS_LOST_FOOT_PROBABILITY)
+        out.append(item)
+    dead = MotorDeadband(side="both")
+    band = {"rad_s": (0.0, FAULTS_DEADBAND_RAD_S)}
+    out.append(Uniform(dead, band, probability=FAULTS_DEADBAND_PROBABILITY))
+    return tuple(out)
+
+
+#: ``robust_climbable`` with more drive faults: a weak motor in 25 % of the episodes per side
+#: (15 % before), each foot lost in 6 % (4 %), and a dead band of 0-1.2 rad/s on both motors
+#: in 20 %. Why: the policy trained on ``robust_climbable`` reaches the waypoint's
+#: neighbourhood under a weak motor or a lost foot and then stops 6-13 cm short, commanding
+#: the motors about 0.01-0.05 of full speed, where the weakened drive does not move the legs
+#: (docs/training.md, "Faults that stall the approach"). Small commands that move the robot
+#: only in the nominal world are what a dead band punishes in every world.
+FAULTS_RANDOMIZATION: tuple[Uniform, ...] = _more_faults(CLIMBABLE_RANDOMIZATION)
+
 #: Every named randomization (``TrainConfig.randomization``, ``make_env(randomization=)``).
 RANDOMIZATIONS: dict[str, Randomization] = {
     r.name: r
@@ -277,6 +309,12 @@ RANDOMIZATIONS: dict[str, Randomization] = {
             "robust_climbable",
             CLIMBABLE_RANDOMIZATION,
             f"robust with slopes 0-{CLIMBABLE_SLOPE_DEG:g} deg (what the mechanism can climb)",
+        ),
+        Randomization(
+            "robust_faults",
+            FAULTS_RANDOMIZATION,
+            "robust_climbable with a weak motor in 25 % of episodes per side, each foot lost "
+            "in 6 %, and a 0-1.2 rad/s dead band on both motors in 20 %",
         ),
         Randomization(
             "robust_terrain",

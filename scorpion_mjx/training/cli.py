@@ -58,7 +58,8 @@ HELP = {
     "run_evals": "run Brax's MJX evals at each eval interval (off: checkpoints and training "
     "metrics only)",
     "randomization": "scenarios drawn afresh every training episode: default, sensing, robust, "
-    "robust_climbable or robust_terrain (scorpion_mjx.scenarios.RANDOMIZATIONS; 'none' = nominal)",
+    "robust_climbable, robust_faults or robust_terrain (scorpion_mjx.scenarios.RANDOMIZATIONS; "
+    "'none' = nominal)",
     "criterion_check": "check each checkpoint with the paper's protocol (25 starts, C MuJoCo, "
     "the sweep's selection seed) on the host CPU while training goes on",
     "stop_at_criterion": "end the run at the first checkpoint that meets the criterion",
