@@ -121,7 +121,8 @@ class TrainConfig:
     env_config: dict[str, Any] = field(default_factory=dict)
     #: Scenarios drawn afresh for every training episode: a name of
     #: ``scorpion_mjx.scenarios.RANDOMIZATIONS`` ("default", "sensing", "robust",
-    #: "robust_climbable", "robust_faults", "robust_terrain"); None = the nominal world. Brax's own evals stay nominal.
+    #: "robust_climbable", "robust_faults", "robust_terrain"); None = the nominal world.
+    #: Brax's own evals stay nominal.
     randomization: str | None = None
     # --- run size and batch layout --------------------------------------------------------
     num_timesteps: int = 50_000_000
