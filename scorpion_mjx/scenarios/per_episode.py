@@ -279,7 +279,7 @@ def _more_faults(items: tuple[Uniform, ...]) -> tuple[Uniform, ...]:
 #: (15 % before), each foot lost in 6 % (4 %), and a dead band of 0-1.2 rad/s on both motors
 #: in 20 %. Why: the policy trained on ``robust_climbable`` reaches the waypoint's
 #: neighbourhood under a weak motor or a lost foot and then stops 6-13 cm short, commanding
-#: the motors about 0.01-0.05 of full speed, where the weakened drive does not move the legs
+#: the motors at 0-8 % of full speed, where the weakened drive does not move the legs
 #: (docs/training.md, "Faults that stall the approach"). Small commands that move the robot
 #: only in the nominal world are what a dead band punishes in every world.
 FAULTS_RANDOMIZATION: tuple[Uniform, ...] = _more_faults(CLIMBABLE_RANDOMIZATION)
