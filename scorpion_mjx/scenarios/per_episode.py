@@ -281,7 +281,9 @@ def _more_faults(items: tuple[Uniform, ...]) -> tuple[Uniform, ...]:
 #: neighbourhood under a weak motor or a lost foot and then stops 6-13 cm short, commanding
 #: the motors at 0-8 % of full speed, where the weakened drive does not move the legs
 #: (docs/training.md, "Faults that stall the approach"). Small commands that move the robot
-#: only in the nominal world are what a dead band punishes in every world.
+#: only in the nominal world are what a dead band punishes in every world. Measured (that
+#: policy fine-tuned under this on a CPU, 2026-12-18): the 5 deg climb and traverse went to
+#: 25 / 25 and the 10 deg climb to 19 / 25, but the stall stayed (weak motor 2 / 25).
 FAULTS_RANDOMIZATION: tuple[Uniform, ...] = _more_faults(CLIMBABLE_RANDOMIZATION)
 
 #: Every named randomization (``TrainConfig.randomization``, ``make_env(randomization=)``).
