@@ -159,6 +159,18 @@ def _resets(env, keys):
     return jax.jit(jax.vmap(lambda k: env.reset(k, forward=False)))(keys)
 
 
+def _step_through(env, keys, actions):
+    """Reset one env per key and step every one through the same ``actions`` (rows)."""
+    import jax
+    import jax.numpy as jnp
+
+    state = jax.jit(jax.vmap(env.reset))(keys)
+    step = jax.jit(jax.vmap(env.step))
+    for a in actions:
+        state = step(state, jnp.tile(a, (keys.shape[0], 1)))
+    return state
+
+
 @needs_scene
 def test_each_env_and_episode_draws_its_own_model_as_the_c_side_builds_it():
     """Four envs' model fields all differ; env 2's equal a C model built from its uniforms
@@ -218,21 +230,14 @@ def test_sensing_draws_act_per_env_like_the_fixed_scenarios():
     keys = jax.random.split(jax.random.PRNGKey(0), 8)
     actions = jnp.array([[1.0, 1.0, 0.5], [1.0, -1.0, -0.5], [0.5, 1.0, 0.0]])
 
-    def run(e, ks):
-        s = jax.jit(jax.vmap(e.reset))(ks)
-        step = jax.jit(jax.vmap(e.step))
-        for a in actions:
-            s = step(s, jnp.tile(a, (ks.shape[0], 1)))
-        return s
-
-    state = run(env, keys)
+    state = _step_through(env, keys, actions)
     u = np.asarray(state.info["scenario"]["u"])
     late = u[:, 0] < 0.5
     assert late.any() and (~late).any()
     for i in (int(np.argmax(late)), int(np.argmax(~late))):
         drift = sc.YawDrift(deg_per_s=float(-5.0 + u[i, 1] * 10.0))
         fixed = make_env("mujoco", scenario=sc.ActionLatency(steps=1) + drift if late[i] else drift)
-        ref = run(fixed, keys[i : i + 1])
+        ref = _step_through(fixed, keys[i : i + 1], actions)
         np.testing.assert_allclose(
             state.pipeline_state.qpos[i], ref.pipeline_state.qpos[0], rtol=1e-5, atol=1e-6
         )
@@ -241,7 +246,8 @@ def test_sensing_draws_act_per_env_like_the_fixed_scenarios():
     on_time = make_env("mujoco", scenario=sc.YawDrift(deg_per_s=0.0))
     i = int(np.argmax(late))
     assert not np.allclose(
-        state.pipeline_state.qpos[i], run(on_time, keys[i : i + 1]).pipeline_state.qpos[0]
+        state.pipeline_state.qpos[i],
+        _step_through(on_time, keys[i : i + 1], actions).pipeline_state.qpos[0],
     )
 
 
@@ -276,30 +282,23 @@ def test_drawn_dead_band_acts_like_the_fixed_scenario():
 
     from scorpion_mjx.envs import make_env
 
-    r = sc.Randomization("test", (sc.get_randomization("robust_faults").items[-1],))
-    env = make_env("mujoco", randomization=r)
+    item = sc.get_randomization("robust_faults").items[-1]
+    env = make_env("mujoco", randomization=sc.Randomization("test", (item,)))
     # two envs: one drawn a band wider than every command below (<= 0.3 x 3.5 rad/s = 1.05),
     # one drawn none; the pool's resets say which key drew what
     pool = jax.random.split(jax.random.PRNGKey(0), 512)
     u = np.asarray(jax.jit(jax.vmap(env.reset))(pool).info["scenario"]["u"])
-    band, on = u[:, 0] * 1.2, u[:, 1] < 0.2
+    band, on = u[:, 0] * item.ranges["rad_s"][1], u[:, 1] < item.probability
     wide = on & (band > 1.1)
     assert wide.any() and (~on).any(), u
     pick = np.array([int(np.argmax(wide)), int(np.argmax(~on))])
     keys = pool[pick]
     actions = jnp.array([[0.2, 0.25, 0.0], [0.3, -0.2, 0.0], [0.25, 0.3, 0.0]])
 
-    def run(e, ks):
-        s = jax.jit(jax.vmap(e.reset))(ks)
-        step = jax.jit(jax.vmap(e.step))
-        for a in actions:
-            s = step(s, jnp.tile(a, (ks.shape[0], 1)))
-        return s
-
-    state = run(env, keys)
-    nominal = run(make_env("mujoco"), keys)
+    state = _step_through(env, keys, actions)
+    nominal = _step_through(make_env("mujoco"), keys, actions)
     dead = sc.MotorDeadband(side="both", rad_s=float(band[pick[0]]))
-    banded = run(make_env("mujoco", scenario=dead), keys[:1])
+    banded = _step_through(make_env("mujoco", scenario=dead), keys[:1], actions)
     qpos = np.asarray(state.pipeline_state.qpos)
     np.testing.assert_allclose(qpos[0], banded.pipeline_state.qpos[0], rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(qpos[1], nominal.pipeline_state.qpos[1], rtol=1e-5, atol=1e-6)
