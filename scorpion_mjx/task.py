@@ -197,6 +197,47 @@ def observation_fields(cfg: TaskConfig) -> tuple[ObservationField, ...]:
     }[cfg.observation]
 
 
+#: Sign of each observation entry under the left-right mirror (see ``mirror_observation``).
+_MIRROR_SIGNS: dict[str, tuple[float, ...]] = {
+    # rel x, rel y, roll, pitch, yaw: y, roll and yaw change sign
+    "paper": (1.0, -1.0, -1.0, 1.0, -1.0),
+    "sincos_yaw": (1.0, -1.0, -1.0, 1.0, -1.0, 1.0),
+    # target forward, target left, roll, pitch (, sin yaw, cos yaw)
+    "body_frame": (1.0, -1.0, -1.0, 1.0, -1.0, 1.0),
+    "heading_frame": (1.0, -1.0, -1.0, 1.0),
+}
+#: Action order under the mirror: the two motors trade places, the tail (on the midline) stays.
+MIRROR_ACTION_ORDER: tuple[int, ...] = (1, 0, 2)
+
+
+def mirror_observation(obs: Any, cfg: TaskConfig, xp: Any) -> Any:
+    """The observation of the mirror image of the scene in the world's x-z plane.
+
+    The robot is symmetric about its sagittal plane (left and right legs, motors, claws) and
+    the task is symmetric about the world x axis (the start distribution and the reward), so
+    mirroring a state keeps it a state of the task: ``y``, roll and yaw change sign, and the
+    mirrored robot under ``mirror_action(a)`` moves as the mirror image of the robot under
+    ``a`` (tests/test_mirror.py checks this on C MuJoCo). A policy with
+    ``pi(mirror_observation(s)) == mirror_action(pi(s))`` uses both motors alike.
+    """
+    signs = xp.asarray(_MIRROR_SIGNS[cfg.observation], dtype=obs.dtype)
+    if obs.shape[-1] != signs.shape[0]:
+        raise ValueError(
+            f"mirror_observation: last axis {obs.shape[-1]} != {signs.shape[0]} entries of the "
+            f"{cfg.observation!r} observation"
+        )
+    return obs * signs
+
+
+def mirror_action(action: Any, xp: Any) -> Any:
+    """(M_L, M_R, T) -> (M_R, M_L, T): the action of the mirror image (``mirror_observation``)."""
+    if action.shape[-1] != len(MIRROR_ACTION_ORDER):
+        raise ValueError(
+            f"mirror_action: last axis {action.shape[-1]} != {len(MIRROR_ACTION_ORDER)} actions"
+        )
+    return action[..., xp.asarray(MIRROR_ACTION_ORDER)]
+
+
 def sanitize_action(action: Any, xp: Any) -> tuple[Any, Any]:
     """Replace non-finite entries by 0 and clip to [-1, 1]; also return how many were bad."""
     finite = xp.isfinite(action)

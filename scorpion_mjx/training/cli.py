@@ -74,6 +74,8 @@ HELP = {
     "activation": "hidden-layer activation (paper: tanh)",
     "init_policy": "start from this policy.npz (policy and observation normaliser; the value "
     "network starts fresh): fine-tune e.g. the shipped policy ('none' = a fresh policy)",
+    "mirror_loss": "weight of the left-right mirror loss on the policy (0 = the paper's PPO; "
+    "e.g. 1: the policy learns to answer a mirrored state with the mirrored action)",
     "seed": "random seed",
     "max_devices": "use at most this many local devices ('none' = all)",
     "runs_root": "parent directory of run directories",

@@ -97,6 +97,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -171,6 +172,10 @@ class TrainConfig:
     #: Start the policy and observation normaliser from this ``policy.npz`` (a fine-tune; the
     #: value network starts fresh; training/init_policy.py). None = a fresh policy.
     init_policy: str | None = None
+    #: Weight of the left-right mirror loss (training/mirror_loss.py): 0 = the paper's PPO;
+    #: > 0 adds ``coefficient * mean ||f(mirrored s) - mirrored f(s)||^2`` of the policy
+    #: network's output, so that the policy uses both motors alike.
+    mirror_loss: float = 0.0
     # --- bookkeeping ----------------------------------------------------------------------
     seed: int = 0
     #: Use at most this many local devices (None = all; Brax pmaps over them).
@@ -293,6 +298,12 @@ class TrainConfig:
                 errs.append(f"criterion_confirm_seeds: {exc}")
         if self.criterion_workers is not None and self.criterion_workers <= 0:
             errs.append("criterion_workers must be positive (or None)")
+        if not (math.isfinite(self.mirror_loss) and self.mirror_loss >= 0):
+            errs.append(f"mirror_loss={self.mirror_loss} must be finite and >= 0")
+        elif self.mirror_loss > 0 and self.env != "scorpion":
+            errs.append(
+                f"mirror_loss needs env=scorpion (the robot's left-right mirror), got {self.env}"
+            )
         if self.init_policy is not None and not Path(self.init_policy).is_file():
             errs.append(f"init_policy: no policy file at {self.init_policy}")
         errs.extend(self._randomization_errors())

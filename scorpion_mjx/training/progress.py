@@ -251,6 +251,9 @@ class ProgressLogger:
             "env_steps_per_s": sps,
             **summary,
         }
+        mirror = _num(metrics, "training/mirror_loss")  # training/mirror_loss.py, when on
+        if mirror is not None:
+            row["mirror_loss"] = mirror
         self._last_t, self._last_step, self._epoch_end = now, int(step), None
         self._print_line(row, first)
         # A resumed run's step-0 eval repeats the checkpoint's: print it, record it once.
@@ -288,6 +291,8 @@ class ProgressLogger:
             dist.append(f"mean {row['mean_distance_cm']:.1f} cm")
         if dist:
             parts.append("distance " + ", ".join(dist))
+        if row.get("mirror_loss") is not None:
+            parts.append(f"mirror loss {row['mirror_loss']:.4f}")
         if row["invalid_episodes"]:
             parts.append(f"invalid {row['invalid_episodes']:.2f}/episode")
         if not first:

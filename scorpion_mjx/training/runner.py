@@ -399,7 +399,7 @@ def run_training(
     from brax.training.networks import ACTIVATION
 
     from scorpion_mjx.export import library_versions, policy_from_params
-    from scorpion_mjx.training import brax_compat, compile_cache
+    from scorpion_mjx.training import brax_compat, compile_cache, mirror_loss
     from scorpion_mjx.training.checkpoints import (
         CHECKPOINTS_SUBDIR,
         CheckpointError,
@@ -554,6 +554,11 @@ def run_training(
             "the clean observation, base velocities, episode time"
             + (", the episode's draw" if cfg.randomization is not None else "")
             + f"); the policy's: {obs_size[POLICY_OBS_KEY][0]}"
+        )
+    if cfg.mirror_loss:
+        log(
+            f"mirror loss: {cfg.mirror_loss:g} x mean squared difference of the policy's output "
+            "on a state and its left-right mirror (training/mirror_loss.py)"
         )
     restore_params = _fit_restored_normaliser(
         restore_params, obs_size, from_file=not restore_value_fn, source=resume
@@ -728,7 +733,8 @@ def run_training(
             eval_env=eval_env,
         )
         try:
-            with timer, compile_log:
+            mirror = mirror_loss.installed(cfg.mirror_loss, task, obs_keys.get("policy_obs_key"))
+            with timer, compile_log, mirror:
                 _, result_params, _ = ppo.train(**train_kwargs)
         except CriterionReached as exc:
             log(f"ending at {last_saved['step']:,} env steps: {exc}")
