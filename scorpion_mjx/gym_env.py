@@ -37,6 +37,9 @@ from scorpion_mjx.replay import BASE_BODY, ReplayEnv
 ENV_ID = "scorpion_mjx/ScorpionNav-v0"
 #: Bound of the normalised position entries of the observation space.
 POSITION_BOUND = 10.0
+#: Bound of a crank-speed entry (speed / the full command's): 10 = 35 rad/s, past anything the
+#: velocity servos reach (they track at most 3.5 rad/s), so a valid state is always inside.
+CRANK_BOUND = 10.0
 
 
 #: What follows (position x, position y, roll, pitch) in each observation kind of
@@ -46,6 +49,7 @@ _YAW_ENTRIES = {
     "sincos_yaw": [1.0, 1.0],
     "body_frame": [1.0, 1.0],
     "heading_frame": [],
+    "heading_frame_cranks": [CRANK_BOUND, CRANK_BOUND],
 }
 
 

@@ -164,7 +164,13 @@ class ReplayEnv:
     def observation(self) -> np.ndarray:
         """The policy's observation: the task's, through the scenario's sensing (if any)."""
         pos, quat = self.signals.pose(self.base_pos_m, self.base_quat, self.data.time, np)
-        obs = np.asarray(task.observation(pos, quat, self.target_cm, self.cfg, np), np.float64)
+        cranks = None
+        if self.cfg.uses_crank_speeds:
+            cranks = self.data.qvel[[self.robot.motor_dofs[s] for s in ("left", "right")]]
+        obs = np.asarray(
+            task.observation(pos, quat, self.target_cm, self.cfg, np, crank_speed=cranks),
+            np.float64,
+        )
         if self.signals.noise_size:
             normals = self._noise_rng.standard_normal(self.signals.noise_size)
             obs = self.signals.observation(obs, normals, np)

@@ -24,7 +24,15 @@ POLICY_ACTUATORS: tuple[str, ...] = ("motor_left", "motor_right", "tail")
 #: Servo actuators held at a fixed angle by the task (the claws are not part of the paper's action).
 HELD_ACTUATORS: tuple[str, ...] = ("claw_left", "claw_right")
 
-OBSERVATION_KINDS: tuple[str, ...] = ("paper", "sincos_yaw", "body_frame", "heading_frame")
+OBSERVATION_KINDS: tuple[str, ...] = (
+    "paper",
+    "sincos_yaw",
+    "body_frame",
+    "heading_frame",
+    "heading_frame_cranks",
+)
+#: Observation kinds that also read the two cranks' speeds (``observation(crank_speed=...)``).
+CRANK_OBSERVATIONS: frozenset[str] = frozenset({"heading_frame_cranks"})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,7 +68,10 @@ class TaskConfig:
     #: position in the heading frame /100, roll, pitch, sin yaw, cos yaw; "heading_frame" = the
     #: same without sin/cos yaw (target in the heading frame /100, roll, pitch): invariant to a
     #: rotation of the whole scene about z, as the task itself is, so the policy cannot tie its
-    #: gait to the absolute heading.
+    #: gait to the absolute heading; "heading_frame_cranks" = heading_frame and the two cranks'
+    #: speeds (left, right) / ``motor_speed_scale``: not the paper's; it shows the drive's
+    #: effect, so a policy can see a crank that does not turn as commanded (a weak motor, a
+    #: dead band) where the pose alone does not change.
     observation: str = "paper"
     #: The body counts as flipped when the z component of its up axis falls below this.
     flipped_up_z: float = 0.0
@@ -84,7 +95,18 @@ class TaskConfig:
 
     @property
     def observation_size(self) -> int:
-        return {"paper": 5, "sincos_yaw": 6, "body_frame": 6, "heading_frame": 4}[self.observation]
+        return {
+            "paper": 5,
+            "sincos_yaw": 6,
+            "body_frame": 6,
+            "heading_frame": 4,
+            "heading_frame_cranks": 6,
+        }[self.observation]
+
+    @property
+    def uses_crank_speeds(self) -> bool:
+        """The observation reads the cranks' speeds (``observation(crank_speed=...)``)."""
+        return self.observation in CRANK_OBSERVATIONS
 
     @property
     def action_size(self) -> int:
@@ -135,8 +157,19 @@ def distance_cm(base_pos_m: Any, target_cm: Any, xp: Any) -> Any:
     return xp.sqrt(xp.sum(rel * rel, axis=-1))
 
 
-def observation(base_pos_m: Any, base_quat: Any, target_cm: Any, cfg: TaskConfig, xp: Any) -> Any:
-    """The policy's observation of the base pose relative to the waypoint."""
+def observation(
+    base_pos_m: Any,
+    base_quat: Any,
+    target_cm: Any,
+    cfg: TaskConfig,
+    xp: Any,
+    crank_speed: Any = None,
+) -> Any:
+    """The policy's observation of the base pose relative to the waypoint.
+
+    ``crank_speed``: the (left, right) crank joint speeds in rad/s, shape (..., 2); needed
+    where ``cfg.uses_crank_speeds`` and ignored otherwise.
+    """
     rel = relative_position_cm(base_pos_m, target_cm) / cfg.obs_position_scale_cm
     rpy = quat_to_rpy(base_quat, xp)
     roll, pitch, yaw = rpy[..., 0], rpy[..., 1], rpy[..., 2]
@@ -150,6 +183,16 @@ def observation(base_pos_m: Any, base_quat: Any, target_cm: Any, cfg: TaskConfig
         parts = [c * tx + s * ty, -s * tx + c * ty, roll, pitch]
         if cfg.observation == "body_frame":
             parts += [xp.sin(yaw), xp.cos(yaw)]
+    if cfg.uses_crank_speeds:
+        if crank_speed is None:
+            raise ValueError(
+                f"TaskConfig.observation={cfg.observation!r} needs the cranks' speeds "
+                "(observation(..., crank_speed=...))"
+            )
+        if crank_speed.shape[-1] != 2:
+            raise ValueError(f"crank_speed: last axis {crank_speed.shape[-1]} != 2 (left, right)")
+        speed = crank_speed / cfg.motor_speed_scale
+        parts += [speed[..., 0].astype(roll.dtype), speed[..., 1].astype(roll.dtype)]
     return xp.stack(parts, axis=-1)
 
 
@@ -189,15 +232,24 @@ def observation_fields(cfg: TaskConfig) -> tuple[ObservationField, ...]:
     yaw = ObservationField("yaw", "rad", "base yaw from world +x, counter-clockwise, in [-pi, pi]")
     sin_yaw = ObservationField("sin_yaw", "1", "sin(base yaw)")
     cos_yaw = ObservationField("cos_yaw", "1", "cos(base yaw)")
+    scale = f"{cfg.motor_speed_scale:g} rad/s"
+    cranks = tuple(
+        ObservationField(
+            f"crank_speed_{side}", scale, f"{side} crank joint speed / {scale} (full command)"
+        )
+        for side in ("left", "right")
+    )
     return {
         "paper": (*rel, roll, pitch, yaw),
         "sincos_yaw": (*rel, roll, pitch, sin_yaw, cos_yaw),
         "body_frame": (*heading, roll, pitch, sin_yaw, cos_yaw),
         "heading_frame": (*heading, roll, pitch),
+        "heading_frame_cranks": (*heading, roll, pitch, *cranks),
     }[cfg.observation]
 
 
-#: Sign of each observation entry under the left-right mirror (see ``mirror_observation``).
+#: Sign of each observation entry under the left-right mirror (see ``mirror_observation``),
+#: taken after ``_MIRROR_ORDER``'s reordering.
 _MIRROR_SIGNS: dict[str, tuple[float, ...]] = {
     # rel x, rel y, roll, pitch, yaw: y, roll and yaw change sign
     "paper": (1.0, -1.0, -1.0, 1.0, -1.0),
@@ -205,7 +257,11 @@ _MIRROR_SIGNS: dict[str, tuple[float, ...]] = {
     # target forward, target left, roll, pitch (, sin yaw, cos yaw)
     "body_frame": (1.0, -1.0, -1.0, 1.0, -1.0, 1.0),
     "heading_frame": (1.0, -1.0, -1.0, 1.0),
+    # ... and the crank speeds, which trade places (as the motors do)
+    "heading_frame_cranks": (1.0, -1.0, -1.0, 1.0, 1.0, 1.0),
 }
+#: Entries that trade places under the mirror (the rest keep theirs).
+_MIRROR_ORDER: dict[str, tuple[int, ...]] = {"heading_frame_cranks": (0, 1, 2, 3, 5, 4)}
 #: Action order under the mirror: the two motors trade places, the tail (on the midline) stays.
 MIRROR_ACTION_ORDER: tuple[int, ...] = (1, 0, 2)
 
@@ -215,7 +271,8 @@ def mirror_observation(obs: Any, cfg: TaskConfig, xp: Any) -> Any:
 
     The robot is symmetric about its sagittal plane (left and right legs, motors, claws) and
     the task is symmetric about the world x axis (the start distribution and the reward), so
-    mirroring a state keeps it a state of the task: ``y``, roll and yaw change sign, and the
+    mirroring a state keeps it a state of the task: ``y``, roll and yaw change sign, the two
+    cranks' speeds trade places, and the
     mirrored robot under ``mirror_action(a)`` moves as the mirror image of the robot under
     ``a`` (tests/test_mirror.py checks this on C MuJoCo). A policy with
     ``pi(mirror_observation(s)) == mirror_action(pi(s))`` uses both motors alike.
@@ -226,6 +283,9 @@ def mirror_observation(obs: Any, cfg: TaskConfig, xp: Any) -> Any:
             f"mirror_observation: last axis {obs.shape[-1]} != {signs.shape[0]} entries of the "
             f"{cfg.observation!r} observation"
         )
+    order = _MIRROR_ORDER.get(cfg.observation)
+    if order is not None:
+        obs = obs[..., xp.asarray(order)]
     return obs * signs
 
 

@@ -79,7 +79,9 @@ def test_heading_controller_acts_the_same_on_every_observation_kind():
     actions = {}
     for kind in task.OBSERVATION_KINDS:
         cfg = task.TaskConfig(observation=kind)
-        actions[kind] = HeadingController(cfg)(task.observation(pos, quat, target, cfg, np))
+        cranks = rng.uniform(-3.5, 3.5, (16, 2))  # read by the cranks kind, ignored by the rest
+        obs = task.observation(pos, quat, target, cfg, np, crank_speed=cranks)
+        actions[kind] = HeadingController(cfg)(obs)
     for kind, a in actions.items():
         np.testing.assert_allclose(a, actions["paper"], atol=1e-9, err_msg=kind)
 

@@ -28,9 +28,12 @@ def test_mirror_signs_match_the_observation_of_the_mirrored_pose(kind):
     quat = rng.normal(size=(16, 4))
     quat /= np.linalg.norm(quat, axis=-1, keepdims=True)
     target = rng.uniform(-60.0, 60.0, size=(16, 2))
+    cranks = rng.uniform(-3.5, 3.5, size=(16, 2))
     flip = np.array([1.0, -1.0])
-    obs = task.observation(pos, quat, target, cfg, np)
-    mirrored = task.observation(pos * [1.0, -1.0, 1.0], _mirror_quat(quat), target * flip, cfg, np)
+    obs = task.observation(pos, quat, target, cfg, np, crank_speed=cranks)
+    mirrored = task.observation(
+        pos * [1.0, -1.0, 1.0], _mirror_quat(quat), target * flip, cfg, np, cranks[:, ::-1]
+    )
     np.testing.assert_allclose(task.mirror_observation(obs, cfg, np), mirrored, atol=1e-9)
     # a mirror twice is the identity
     np.testing.assert_allclose(
@@ -53,7 +56,7 @@ def test_the_robot_moves_as_its_mirror_image_in_c_mujoco():
     mirrored path (feet, contacts, the four-bar loops and all), in the task's observation too."""
     from scorpion_mjx.replay import ReplayEnv
 
-    cfg = task.TaskConfig(observation="heading_frame")
+    cfg = task.TaskConfig(observation="heading_frame_cranks")  # the cranks trade places too
     rng = np.random.default_rng(0)
     actions = np.clip(rng.normal(0.3, 0.6, size=(60, 3)), -1.0, 1.0)
     for i in range(1, len(actions)):  # a smooth command, so the robot walks and turns

@@ -51,13 +51,18 @@ def _grid_actions(n: int, seed: int = 0) -> np.ndarray:
     return (np.round(a * 64.0) / 64.0).astype(np.float32)
 
 
-@pytest.fixture(scope="module")
-def engines():
+@pytest.fixture(scope="module", params=["paper", "heading_frame_cranks"])
+def engines(request):
+    """Both engines on the paper's observation and on the one that reads the cranks' speeds
+    (qvel through each engine's own path)."""
     envs = pytest.importorskip("scorpion_mjx.envs", reason="scorpion_mjx.envs needs brax/jax")
+    import dataclasses
+
     import jax
 
-    env = envs.make_env(backend="mujoco", task=EXACT_SCALES, model_path=MODEL)
-    rep = ReplayEnv(MODEL, task_config=EXACT_SCALES)
+    cfg = dataclasses.replace(EXACT_SCALES, observation=request.param)
+    env = envs.make_env(backend="mujoco", task=cfg, model_path=MODEL)
+    rep = ReplayEnv(MODEL, task_config=cfg)
     return env, rep, jax.jit(env.reset_to), jax.jit(env.step)
 
 

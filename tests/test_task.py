@@ -67,8 +67,11 @@ def test_numpy_and_jax_agree(kind):
     q = rng.normal(size=(16, 4))
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     target = rng.uniform(-50, 50, (16, 2))
-    a = task.observation(pos, q, target, cfg, np)
-    b = task.observation(jnp.asarray(pos), jnp.asarray(q), jnp.asarray(target), cfg, jnp)
+    cranks = rng.uniform(-3.5, 3.5, (16, 2))
+    a = task.observation(pos, q, target, cfg, np, crank_speed=cranks)
+    b = task.observation(
+        jnp.asarray(pos), jnp.asarray(q), jnp.asarray(target), cfg, jnp, jnp.asarray(cranks)
+    )
     assert a.shape == (16, cfg.observation_size)
     np.testing.assert_allclose(a, np.asarray(b), atol=1e-5)
     np.testing.assert_allclose(
@@ -144,6 +147,20 @@ def test_flipped_and_nan_states_are_invalid():
     assert task.invalid_physics(qpos, np.full(6, np.nan), q_up, CFG, np)
 
 
+def test_the_crank_observation_needs_the_crank_speeds():
+    cfg = task.TaskConfig(observation="heading_frame_cranks")
+    assert cfg.uses_crank_speeds and not CFG.uses_crank_speeds
+    pose = (np.zeros(3), task.yaw_to_quat(np.array(0.3), np), np.array([20.0, 0.0]))
+    with pytest.raises(ValueError, match="needs the cranks' speeds"):
+        task.observation(*pose, cfg, np)
+    with pytest.raises(ValueError, match="last axis 3 != 2"):
+        task.observation(*pose, cfg, np, crank_speed=np.zeros(3))
+    obs = task.observation(*pose, cfg, np, crank_speed=np.array([1.75, -3.5]))
+    np.testing.assert_allclose(obs[4:], [0.5, -1.0])
+    plain = task.TaskConfig(observation="heading_frame")
+    np.testing.assert_allclose(obs[:4], task.observation(*pose, plain, np))
+
+
 def test_config_rejects_unknown_values():
     with pytest.raises(ValueError, match="observation"):
         task.TaskConfig(observation="pixels")
@@ -151,7 +168,7 @@ def test_config_rejects_unknown_values():
         task.TaskConfig.from_dict({"arena": 3})
 
 
-def _expected_by_name(pos_m, quat, target_cm, cfg):
+def _expected_by_name(pos_m, quat, target_cm, cfg, cranks):
     """Each observation field's value computed from its stated meaning, independently."""
     rel = (pos_m[:2] * 100.0 - target_cm) / cfg.obs_position_scale_cm
     roll, pitch, yaw = task.quat_to_rpy(quat, np)
@@ -167,6 +184,8 @@ def _expected_by_name(pos_m, quat, target_cm, cfg):
         "yaw": yaw,
         "sin_yaw": math.sin(yaw),
         "cos_yaw": math.cos(yaw),
+        "crank_speed_left": cranks[0] / cfg.motor_speed_scale,
+        "crank_speed_right": cranks[1] / cfg.motor_speed_scale,
     }
 
 
@@ -182,8 +201,9 @@ def test_observation_fields_name_what_observation_computes(kind):
         q = rng.normal(size=4)
         q /= np.linalg.norm(q)
         pos, target = rng.uniform(-1, 1, 3), rng.uniform(-100, 100, 2)
-        obs = task.observation(pos, q, target, cfg, np)
-        want = _expected_by_name(pos, q, target, cfg)
+        cranks = rng.uniform(-3.5, 3.5, 2)
+        obs = task.observation(pos, q, target, cfg, np, crank_speed=cranks)
+        want = _expected_by_name(pos, q, target, cfg, cranks)
         np.testing.assert_allclose(obs, [want[f.name] for f in fields], atol=1e-12)
     pos_fields = [f for f in fields if f.unit.endswith("cm")]
     assert pos_fields and all(f.unit == "80 cm" for f in pos_fields)

@@ -312,6 +312,13 @@ class ScorpionNav(brax_base.Env):
         a = self._qadr
         return qpos[..., a : a + 3], qpos[..., a + 3 : a + 7]
 
+    def crank_speeds(self, pipeline_state: Any) -> jax.Array | None:
+        """(left, right) crank joint speeds (rad/s) where the task's observation reads them."""
+        if not self.task.uses_crank_speeds:
+            return None
+        dofs = [self.robot.motor_dofs[side] for side in ("left", "right")]
+        return pipeline_state.qvel[..., jnp.asarray(dofs)]
+
     def observe(
         self,
         pipeline_state: Any,
@@ -327,7 +334,8 @@ class ScorpionNav(brax_base.Env):
         rnd = self.randomizer if u is not None else None
         if rnd is not None:
             pos, quat = rnd.pose(u, pos, quat, time, jnp)
-        obs = task.observation(pos, quat, target_cm, self.task, jnp)
+        cranks = self.crank_speeds(pipeline_state)
+        obs = task.observation(pos, quat, target_cm, self.task, jnp, crank_speed=cranks)
         if self.signals.noise_size and noise_key is not None:
             normals = jax.random.normal(noise_key, (self.signals.noise_size,), obs.dtype)
             obs = self.signals.observation(obs, normals, jnp)
@@ -351,7 +359,8 @@ class ScorpionNav(brax_base.Env):
         never reads it, so the exported policy needs none of it.
         """
         pos, quat = self.base_pose(pipeline_state)
-        clean = task.observation(pos, quat, target_cm, self.task, jnp)
+        cranks = self.crank_speeds(pipeline_state)
+        clean = task.observation(pos, quat, target_cm, self.task, jnp, crank_speed=cranks)
         a = self._vadr
         vel = pipeline_state.qvel[..., a : a + _BASE_VELOCITIES].astype(clean.dtype)
         time = jnp.asarray(steps, clean.dtype)[..., None] / float(self.task.episode_steps)

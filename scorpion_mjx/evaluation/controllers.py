@@ -69,7 +69,7 @@ class HeadingController:
     def _target_in_heading_frame(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(forward, left) offset of the waypoint from the base in cm, in the heading frame."""
         s = self.cfg.obs_position_scale_cm
-        if self.cfg.observation in ("body_frame", "heading_frame"):
+        if self.cfg.observation in ("body_frame", "heading_frame", "heading_frame_cranks"):
             return obs[..., 0] * s, obs[..., 1] * s
         if self.cfg.observation == "paper":
             yaw = obs[..., 4]

@@ -14,10 +14,16 @@ do not jump when the new run's first batch arrives.
 Everything that must agree is checked before training: observation and action sizes, hidden
 sizes, activation, and the observation the policy was trained on (a heading-frame policy is
 meaningless under the paper's observation).
+
+One change of observation is bridged: a run whose observation is the policy's with entries
+appended (``heading_frame`` -> ``heading_frame_cranks``) starts from the policy with zero weights
+on the new entries (normalised at mean 0, std 1), so it begins as exactly the file's policy and
+learns what the new entries are worth (:func:`widen_observation`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from typing import Any
 
@@ -68,6 +74,42 @@ def check_fits(
         raise InitPolicyError("--init-policy does not fit this run: " + "; ".join(problems))
 
 
+def widen_observation(policy: Policy, observation: str | None) -> Policy:
+    """``policy`` taking the run's ``observation`` kind, where that kind is the policy's with
+    entries appended (``task.observation_fields``); otherwise ``policy`` unchanged.
+
+    The new inputs get zero rows in the first kernel and normaliser mean 0 / std 1, so the
+    widened policy's actions equal the file's on every observation (tests/test_mirror.py)."""
+    from scorpion_mjx import task
+
+    trained = dict(policy.task_config or {})
+    old = trained.get("observation")
+    if observation is None or old is None or old == observation:
+        return policy
+    try:
+        old_cfg = task.TaskConfig.from_dict(trained)
+        new_cfg = dataclasses.replace(old_cfg, observation=observation)
+    except (TypeError, ValueError):
+        return policy
+    old_names = [f.name for f in task.observation_fields(old_cfg)]
+    new_names = [f.name for f in task.observation_fields(new_cfg)]
+    if new_names[: len(old_names)] != old_names or len(new_names) == len(old_names):
+        return policy
+    if policy.observation_size != len(old_names):
+        return policy  # check_fits names the mismatch
+    extra = len(new_names) - len(old_names)
+    k0 = np.asarray(policy.kernels[0])
+    kernels = [np.concatenate([k0, np.zeros((extra, k0.shape[1]), k0.dtype)])]
+    kernels += [np.asarray(k) for k in policy.kernels[1:]]
+    mean = np.concatenate([np.asarray(policy.obs_mean), np.zeros(extra)])
+    std = np.concatenate([np.asarray(policy.obs_std), np.ones(extra)])
+    meta = {**policy.metadata, "task_config": new_cfg.to_dict()}
+    meta["widened_from_observation"] = old
+    if "observation_size" in meta:
+        meta["observation_size"] = len(new_names)
+    return Policy(kernels, list(policy.biases), mean, std, meta)
+
+
 def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[Any, Any, None]:
     """Brax's ``restore_params`` tuple (normaliser, policy, None) from a ``policy.npz``;
     ``fits``: the keyword arguments of :func:`check_fits`. Pass ``restore_value_fn=False``
@@ -80,6 +122,7 @@ def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[An
         policy = Policy.load(path)
     except PolicyFileError as exc:
         raise InitPolicyError(f"--init-policy {path}: {exc}") from exc
+    policy = widen_observation(policy, fits.get("observation"))
     check_fits(policy, **fits)
     n_obs = policy.observation_size
     count = int(policy.metadata.get("training_env_steps") or DEFAULT_COUNT)

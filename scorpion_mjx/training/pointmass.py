@@ -36,7 +36,9 @@ class PointMassEnv(Env):
 
     def _obs(self, pos_m, yaw):
         quat = T.yaw_to_quat(yaw, jnp)
-        return T.observation(pos_m, quat, jnp.zeros(2), self.task, jnp)
+        # a point mass has no cranks: they read as still
+        cranks = jnp.zeros(pos_m.shape[:-1] + (2,))
+        return T.observation(pos_m, quat, jnp.zeros(2), self.task, jnp, crank_speed=cranks)
 
     def reset(self, rng: jax.Array) -> State:
         u = jax.random.uniform(rng, (3,))
