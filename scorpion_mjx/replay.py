@@ -166,7 +166,7 @@ class ReplayEnv:
         pos, quat = self.signals.pose(self.base_pos_m, self.base_quat, self.data.time, np)
         cranks = None
         if self.cfg.uses_crank_speeds:
-            cranks = self.data.qvel[[self.robot.motor_dofs[s] for s in ("left", "right")]]
+            cranks = self.data.qvel[self.robot.crank_dofs]
         obs = np.asarray(
             task.observation(pos, quat, self.target_cm, self.cfg, np, crank_speed=cranks),
             np.float64,

@@ -316,8 +316,7 @@ class ScorpionNav(brax_base.Env):
         """(left, right) crank joint speeds (rad/s) where the task's observation reads them."""
         if not self.task.uses_crank_speeds:
             return None
-        dofs = [self.robot.motor_dofs[side] for side in ("left", "right")]
-        return pipeline_state.qvel[..., jnp.asarray(dofs)]
+        return pipeline_state.qvel[..., jnp.asarray(self.robot.crank_dofs)]
 
     def observe(
         self,

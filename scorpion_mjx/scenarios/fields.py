@@ -259,6 +259,12 @@ class RobotIndex:
     def contact_geoms(self) -> tuple[int, ...]:
         return self.floor_geoms + self.robot_geoms
 
+    @property
+    def crank_dofs(self) -> list[int]:
+        """The crank joints' dof addresses, left then right: the order of the cranks' speeds in
+        ``task.observation`` (``TaskConfig.uses_crank_speeds``)."""
+        return [self.motor_dofs["left"], self.motor_dofs["right"]]
+
     def foot(self, leg: str) -> int:
         if leg not in self.feet:
             raise ScenarioError(f"no leg named {leg!r}; the robot's legs are {sorted(self.feet)}")

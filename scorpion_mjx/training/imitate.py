@@ -46,6 +46,8 @@ DEFAULT_SCENARIOS: tuple[str, ...] = (
     "slope_up",
     "steps",
 )
+#: Hidden-layer activations ``fit`` can train (and ``scorpion_mjx.policy`` runs).
+_ACTIVATIONS: tuple[str, ...] = ("tanh", "relu", "swish")
 #: Labels are clipped to this before ``arctanh`` (the controller's actions reach +-1 exactly).
 LABEL_CLIP = 0.98
 
@@ -78,6 +80,8 @@ class ImitationConfig:
                 problems.append(f"{name}={getattr(self, name)} must be positive")
         if not self.scenarios:
             problems.append("scenarios must not be empty")
+        if self.activation not in _ACTIVATIONS:
+            problems.append(f"activation={self.activation!r} not in {_ACTIVATIONS}")
         if not 0.0 <= self.perturb_p <= 1.0:
             problems.append(f"perturb_p={self.perturb_p} must be in [0, 1]")
         if not (self.exploration_std > 0.001 and math.isfinite(self.exploration_std)):
