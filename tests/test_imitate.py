@@ -37,7 +37,7 @@ def test_fit_reproduces_a_known_policy_and_sets_the_exploration_scale():
     assert np.sqrt(np.mean((policy(fresh) - np.tanh(fresh @ w)) ** 2)) < 0.08
     head = policy.biases[-1][3:]
     np.testing.assert_allclose(np.log1p(np.exp(head)) + 0.001, cfg.exploration_std, rtol=1e-9)
-    assert policy.metadata["training_env_steps"] == 4000
+    assert policy.metadata["normalizer_count"] == cfg.normalizer_count
     with pytest.raises(ValueError, match="non-finite"):
         imitate.fit(np.full((10, 4), np.nan), np.zeros((10, 3)), cfg)
     with pytest.raises(ValueError, match="do not pair up"):
@@ -70,4 +70,4 @@ def test_recorded_labels_are_the_controllers_and_the_file_starts_a_run(tmp_path)
         observation="heading_frame",
     )
     assert params["params"]["hidden_2"]["kernel"].shape == (64, 6)
-    assert int(normalizer.count.lo) == 60
+    assert int(normalizer.count.lo) == cfg.normalizer_count  # the statistics stay put

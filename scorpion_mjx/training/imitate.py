@@ -69,13 +69,20 @@ class ImitationConfig:
     learning_rate: float = 3e-3
     #: The exploration scale the file's Gaussian head starts with (std of the pre-tanh action).
     exploration_std: float = 0.2
+    #: How many samples the file's observation statistics stand for in a fine-tune
+    #: (``metadata["normalizer_count"]``, training/init_policy.py). The network was fitted to
+    #: inputs normalised by the recorded data's statistics; PPO's running statistics, started at
+    #: a small count, move to the draws' wider spread within the first update and so change the
+    #: inputs under the unchanged network (measured 2026-12-18: 0 / 25 after 0.66M env steps with
+    #: kernels moved by at most 0.04). A large count keeps them where the fit put them.
+    normalizer_count: int = 100_000_000
     seed: int = 0
 
     def __post_init__(self) -> None:
         problems = []
         if self.observation not in task.OBSERVATION_KINDS:
             problems.append(f"observation={self.observation!r} not in {task.OBSERVATION_KINDS}")
-        for name in ("runs_per_scenario", "steps", "fit_steps", "batch_size"):
+        for name in ("runs_per_scenario", "steps", "fit_steps", "batch_size", "normalizer_count"):
             if getattr(self, name) <= 0:
                 problems.append(f"{name}={getattr(self, name)} must be positive")
         if not self.scenarios:
@@ -188,8 +195,9 @@ def fit(obs: np.ndarray, actions: np.ndarray, cfg: ImitationConfig) -> tuple[Any
         "normalize_observations": True,
         "versions": library_versions(),
         "task_config": task_cfg.to_dict(),
+        "training_env_steps": 0,  # no reinforcement learning yet
         # the normaliser count a fine-tune continues from (training/init_policy.py)
-        "training_env_steps": int(len(obs)),
+        "normalizer_count": int(cfg.normalizer_count),
         "imitated": {
             "controller": "heading",
             "samples": int(len(obs)),

@@ -6,8 +6,9 @@ the observation normaliser's mean and std. It holds no value network, so the run
 value network fresh (Brax's ``restore_value_fn=False``): the first updates mostly fit the
 critic while the clipped PPO objective keeps the policy close to where it started.
 
-The normaliser continues from the file's statistics with the count set to the policy's
-training env steps (``metadata["training_env_steps"]``, else ``DEFAULT_COUNT``): a fine-tune
+The normaliser continues from the file's statistics with the count set to
+``metadata["normalizer_count"]`` where the file says, else the policy's training env steps
+(``metadata["training_env_steps"]``), else ``DEFAULT_COUNT``: a fine-tune
 moves the statistics as slowly as the original run would have, so the inputs the policy sees
 do not jump when the new run's first batch arrives.
 
@@ -125,7 +126,8 @@ def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[An
     policy = widen_observation(policy, fits.get("observation"))
     check_fits(policy, **fits)
     n_obs = policy.observation_size
-    count = int(policy.metadata.get("training_env_steps") or DEFAULT_COUNT)
+    meta = policy.metadata
+    count = int(meta.get("normalizer_count") or meta.get("training_env_steps") or DEFAULT_COUNT)
     count = max(1, min(count, 2**32 - 1))
     std = np.asarray(policy.obs_std, dtype=np.float64)
     mean = np.asarray(policy.obs_mean, dtype=np.float64)
