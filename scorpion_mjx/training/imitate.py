@@ -133,9 +133,9 @@ def fit(obs: np.ndarray, actions: np.ndarray, cfg: ImitationConfig) -> tuple[Any
     import jax
     import jax.numpy as jnp
     import optax
+    from brax.training.networks import ACTIVATION
 
-    from scorpion_mjx.export.checkpoint import library_versions
-    from scorpion_mjx.policy import Policy
+    from scorpion_mjx.export.checkpoint import policy_from_params
 
     if obs.ndim != 2 or actions.ndim != 2 or len(obs) != len(actions) or not len(obs):
         raise ValueError(f"fit: obs {obs.shape} and actions {actions.shape} do not pair up")
@@ -152,7 +152,7 @@ def fit(obs: np.ndarray, actions: np.ndarray, cfg: ImitationConfig) -> tuple[Any
     for a, b in zip(sizes[:-1], sizes[1:], strict=True):
         key, sub = jax.random.split(key)
         params.append((jax.random.normal(sub, (a, b)) * math.sqrt(1.0 / a), jnp.zeros(b)))
-    act_fn = {"tanh": jnp.tanh, "relu": jax.nn.relu, "swish": jax.nn.swish}[cfg.activation]
+    act_fn = ACTIVATION[cfg.activation]  # the mapping train.py's networks use
 
     def forward(p, h):
         for i, (w, b) in enumerate(p):
@@ -179,36 +179,33 @@ def fit(obs: np.ndarray, actions: np.ndarray, cfg: ImitationConfig) -> tuple[Any
         key, sub = jax.random.split(key)
         params, state = update(params, state, sub)
     rms = float(jnp.sqrt(loss(params, x, y)))
-    kernels = [np.asarray(w, np.float64) for w, _ in params]
-    biases = [np.asarray(b, np.float64) for _, b in params]
     # Brax's head: [loc (n_act), raw scale (n_act)], scale = softplus(raw) + 0.001.
     raw = math.log(math.expm1(cfg.exploration_std - 0.001))
-    kernels[-1] = np.concatenate([kernels[-1], np.zeros_like(kernels[-1])], axis=1)
-    biases[-1] = np.concatenate([biases[-1], np.full(n_act, raw)])
-    task_cfg = task.TaskConfig(observation=cfg.observation)
-    meta = {
-        "activation": cfg.activation,
-        "observation_size": int(obs.shape[1]),
-        "action_size": int(n_act),
-        "hidden_sizes": [int(h) for h in cfg.hidden_sizes],
-        "distribution": "tanh_normal",
-        "normalize_observations": True,
-        "versions": library_versions(),
-        "task_config": task_cfg.to_dict(),
-        "training_env_steps": 0,  # no reinforcement learning yet
-        # the normaliser count a fine-tune continues from (training/init_policy.py)
-        "normalizer_count": int(cfg.normalizer_count),
-        "imitated": {
-            "controller": "heading",
-            "samples": int(len(obs)),
-            "rms_error": rms,
-            "config": {
-                k: list(v) if isinstance(v, tuple) else v
-                for k, v in dataclasses.asdict(cfg).items()
+    layers = {f"hidden_{i}": {"kernel": w, "bias": b} for i, (w, b) in enumerate(params)}
+    last = layers[f"hidden_{len(params) - 1}"]
+    last["kernel"] = np.concatenate([last["kernel"], np.zeros_like(last["kernel"])], axis=1)
+    last["bias"] = np.concatenate([last["bias"], np.full(n_act, raw)])
+    policy = policy_from_params(
+        ({"mean": mean, "std": std}, {"params": layers}, None),
+        activation=cfg.activation,
+        normalize_observations=True,
+        task_config=task.TaskConfig(observation=cfg.observation).to_dict(),
+        env_steps=0,  # no reinforcement learning yet
+        extra_metadata={
+            # the normaliser count a fine-tune continues from (training/init_policy.py)
+            "normalizer_count": int(cfg.normalizer_count),
+            "imitated": {
+                "controller": "heading",
+                "samples": int(len(obs)),
+                "rms_error": rms,
+                "config": {
+                    k: list(v) if isinstance(v, tuple) else v
+                    for k, v in dataclasses.asdict(cfg).items()
+                },
             },
         },
-    }
-    return Policy(kernels=kernels, biases=biases, obs_mean=mean, obs_std=std, metadata=meta), rms
+    )
+    return policy, rms
 
 
 def main(argv: Sequence[str] | None = None) -> int:

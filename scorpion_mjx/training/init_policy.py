@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -80,7 +81,8 @@ def widen_observation(policy: Policy, observation: str | None) -> Policy:
     entries appended (``task.observation_fields``); otherwise ``policy`` unchanged.
 
     The new inputs get zero rows in the first kernel and normaliser mean 0 / std 1, so the
-    widened policy's actions equal the file's on every observation (tests/test_mirror.py)."""
+    widened policy's actions equal the file's on every observation
+    (tests/test_drive_observation.py)."""
     from scorpion_mjx import task
 
     trained = dict(policy.task_config or {})
@@ -111,10 +113,12 @@ def widen_observation(policy: Policy, observation: str | None) -> Policy:
     return Policy(kernels, list(policy.biases), mean, std, meta)
 
 
-def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[Any, Any, None]:
+def restore_params_from_policy(
+    path: str | os.PathLike, log: Callable[[str], None] | None = None, **fits: Any
+) -> tuple[Any, Any, None]:
     """Brax's ``restore_params`` tuple (normaliser, policy, None) from a ``policy.npz``;
-    ``fits``: the keyword arguments of :func:`check_fits`. Pass ``restore_value_fn=False``
-    to ``ppo.train`` with it."""
+    ``fits``: the keyword arguments of :func:`check_fits`; ``log`` is told when the policy's
+    observation is widened. Pass ``restore_value_fn=False`` to ``ppo.train`` with it."""
     import jax.numpy as jnp
     from brax.training import types as brax_types
     from brax.training.acme import running_statistics, specs
@@ -123,7 +127,14 @@ def restore_params_from_policy(path: str | os.PathLike, **fits: Any) -> tuple[An
         policy = Policy.load(path)
     except PolicyFileError as exc:
         raise InitPolicyError(f"--init-policy {path}: {exc}") from exc
-    policy = widen_observation(policy, fits.get("observation"))
+    widened = widen_observation(policy, fits.get("observation"))
+    if widened is not policy and log is not None:
+        log(
+            f"its observation widened from {policy.task_config['observation']} to "
+            f"{widened.task_config['observation']}: zero weights on the new entries, so the run "
+            "starts from the file's actions"
+        )
+    policy = widened
     check_fits(policy, **fits)
     n_obs = policy.observation_size
     meta = policy.metadata

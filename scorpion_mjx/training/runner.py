@@ -457,11 +457,12 @@ def run_training(
     restore_value_fn = True
     if restore_params is None and cfg.init_policy is not None:
         # a fine-tune: policy and normaliser from the file, a fresh value network
-        from scorpion_mjx.policy import Policy
         from scorpion_mjx.training.init_policy import restore_params_from_policy
 
+        log(f"starting the policy from {cfg.init_policy} (the value network starts fresh)")
         restore_params = restore_params_from_policy(
             cfg.init_policy,
+            log=log,
             observation_size=task.observation_size,
             action_size=task.action_size,
             hidden_sizes=tuple(cfg.policy_hidden_sizes),
@@ -469,13 +470,6 @@ def run_training(
             observation=task.observation,
         )
         restore_value_fn = False
-        log(f"starting the policy from {cfg.init_policy} (the value network starts fresh)")
-        trained_on = (Policy.load(cfg.init_policy).task_config or {}).get("observation")
-        if trained_on not in (None, task.observation):
-            log(
-                f"its observation widened from {trained_on} to {task.observation}: zero "
-                "weights on the new entries, so the run starts from the file's actions"
-            )
     # absolute: Orbax refuses relative checkpoint paths
     run_dir = (Path(run_dir) if run_dir is not None else new_run_dir(cfg)).resolve()
     if proc_id != 0:
