@@ -71,3 +71,48 @@ def test_recorded_labels_are_the_controllers_and_the_file_starts_a_run(tmp_path)
     )
     assert params["params"]["hidden_2"]["kernel"].shape == (64, 6)
     assert int(normalizer.count.lo) == cfg.normalizer_count  # the statistics stay put
+
+
+def test_imitate_as_init_policy_is_validated():
+    from scorpion_mjx.training.presets import IMITATE, get_preset
+
+    get_preset("robust").replace(init_policy=IMITATE).validate()
+    with pytest.raises(ValueError, match="init_policy=imitate needs env=scorpion"):
+        get_preset("smoke").replace(env="pointmass", init_policy=IMITATE).validate()
+
+
+@needs_scene
+@pytest.mark.slow
+def test_a_run_started_by_imitation_fits_it_keeps_it_and_starts_from_it(tmp_path, monkeypatch):
+    """``init_policy="imitate"``: the run fits the imitation (here a tiny one) before PPO,
+    keeps it in the run directory, and its policy starts from it (80 env steps barely move the
+    imitation's observation statistics, held by its normaliser count)."""
+    import functools
+    import json
+
+    from tiny_runs import tiny_run_config
+
+    from scorpion_mjx.training.presets import IMITATE, get_preset
+    from scorpion_mjx.training.runner import CONFIG_NAME, IMITATION_POLICY_NAME, run_training
+
+    tiny = functools.partial(
+        imitate.ImitationConfig,
+        scenarios=("nominal",),
+        runs_per_scenario=1,
+        steps=40,
+        fit_steps=50,
+    )
+    monkeypatch.setattr(imitate, "ImitationConfig", tiny)
+    cfg = tiny_run_config(
+        get_preset("robust_cpu"), tmp_path, init_policy=IMITATE, randomization=None
+    )
+    result = run_training(cfg, run_dir=tmp_path / "run")
+    start = Policy.load(tmp_path / "run" / IMITATION_POLICY_NAME)
+    assert start.metadata["imitated"]["samples"] == 40
+    assert start.metadata["imitated"]["config"]["seed"] == cfg.seed
+    trained = Policy.load(result.policy_path)
+    np.testing.assert_allclose(trained.obs_mean, start.obs_mean, atol=1e-6)
+    np.testing.assert_allclose(trained.obs_std, start.obs_std, rtol=1e-4)
+    assert not np.allclose(trained.kernels[0], start.kernels[0])  # and PPO moved it
+    saved = json.loads((tmp_path / "run" / CONFIG_NAME).read_text())
+    assert saved["train"]["init_policy"] == IMITATE

@@ -73,7 +73,8 @@ HELP = {
     "value_hidden_sizes": "value MLP hidden sizes, comma-separated (paper: 128,64)",
     "activation": "hidden-layer activation (paper: tanh)",
     "init_policy": "start from this policy.npz (policy and observation normaliser; the value "
-    "network starts fresh): fine-tune e.g. the shipped policy ('none' = a fresh policy)",
+    "network starts fresh): fine-tune e.g. the shipped policy ('none' = a fresh policy; "
+    "'imitate' = first fit one to the heading controller, ~90 s on 2 CPU cores)",
     "mirror_loss": "weight of the left-right mirror loss on the policy (0 = the paper's PPO; "
     "e.g. 1: the policy learns to answer a mirrored state with the mirrored action)",
     "seed": "random seed",

@@ -208,6 +208,24 @@ def fit(obs: np.ndarray, actions: np.ndarray, cfg: ImitationConfig) -> tuple[Any
     return policy, rms
 
 
+def write_imitation(cfg: ImitationConfig, out: str | Path, log: Any = None) -> tuple[Any, float]:
+    """Record, fit and save to ``out``: what ``main`` and ``train.py --init-policy imitate``
+    (training/runner.py) both run. Returns the policy and its RMS action error."""
+    t0 = time.perf_counter()
+    obs, actions = record(cfg, log)
+    if log is not None:
+        log(f"{len(obs):,} samples in {time.perf_counter() - t0:.1f}s; fitting ...")
+    policy, rms = fit(obs, actions, cfg)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    policy.save(out)
+    if log is not None:
+        log(
+            f"wrote {out}: RMS action error {rms:.3f} on the data ({time.perf_counter() - t0:.1f}s)"
+        )
+    return policy, rms
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m scorpion_mjx.training.imitate",
@@ -244,15 +262,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     def log(msg: str) -> None:
         print(msg, flush=True)
 
-    t0 = time.perf_counter()
-    obs, actions = record(cfg, log)
-    log(f"{len(obs):,} samples in {time.perf_counter() - t0:.1f}s; fitting ...")
-    policy, rms = fit(obs, actions, cfg)
-    out = Path(a.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    policy.save(out)
-    log(f"wrote {out}: RMS action error {rms:.3f} on the data ({time.perf_counter() - t0:.1f}s)")
-    log(json.dumps({"samples": len(obs), "rms_error": rms}))
+    policy, rms = write_imitation(cfg, a.out, log)
+    samples = policy.metadata["imitated"]["samples"]
+    log(json.dumps({"samples": samples, "rms_error": rms}))
     return 0
 
 

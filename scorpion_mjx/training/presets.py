@@ -104,6 +104,9 @@ from typing import Any
 
 BACKENDS = ("mjx", "mujoco")
 ENVS = ("scorpion", "pointmass")
+#: ``TrainConfig.init_policy`` value that starts the policy from an imitation of the heading
+#: controller fitted at the start of the run (training/imitate.py) instead of from a file.
+IMITATE = "imitate"
 
 
 @dataclass
@@ -170,7 +173,9 @@ class TrainConfig:
     value_hidden_sizes: tuple[int, ...] = (128, 64)
     activation: str = "tanh"
     #: Start the policy and observation normaliser from this ``policy.npz`` (a fine-tune; the
-    #: value network starts fresh; training/init_policy.py). None = a fresh policy.
+    #: value network starts fresh; training/init_policy.py). None = a fresh policy;
+    #: ``IMITATE`` ("imitate") = first fit a policy to the heading controller
+    #: (training/imitate.py, its defaults and this run's seed) and start from that.
     init_policy: str | None = None
     #: Weight of the left-right mirror loss (training/mirror_loss.py): 0 = the paper's PPO;
     #: > 0 adds ``coefficient * mean ||f(mirrored s) - mirrored f(s)||^2`` of the policy
@@ -304,7 +309,10 @@ class TrainConfig:
             errs.append(
                 f"mirror_loss needs env=scorpion (the robot's left-right mirror), got {self.env}"
             )
-        if self.init_policy is not None and not Path(self.init_policy).is_file():
+        if self.init_policy == IMITATE:
+            if self.env != "scorpion":
+                errs.append(f"init_policy={IMITATE} needs env=scorpion, got {self.env}")
+        elif self.init_policy is not None and not Path(self.init_policy).is_file():
             errs.append(f"init_policy: no policy file at {self.init_policy}")
         errs.extend(self._randomization_errors())
         if errs:
