@@ -109,7 +109,8 @@ def test_a_run_started_by_imitation_fits_it_keeps_it_and_starts_from_it(tmp_path
     result = run_training(cfg, run_dir=tmp_path / "run")
     start = Policy.load(tmp_path / "run" / IMITATION_POLICY_NAME)
     assert start.metadata["imitated"]["samples"] == 40
-    assert start.metadata["imitated"]["config"]["seed"] == cfg.seed
+    # imitate's own seed, not the run's: the run's seed varies PPO alone
+    assert start.metadata["imitated"]["config"]["seed"] == imitate.ImitationConfig().seed
     trained = Policy.load(result.policy_path)
     np.testing.assert_allclose(trained.obs_mean, start.obs_mean, atol=1e-6)
     np.testing.assert_allclose(trained.obs_std, start.obs_std, rtol=1e-4)

@@ -19,8 +19,10 @@ from scorpion_mjx import scenarios as sc
 from scorpion_mjx.paths import scene_path
 from scorpion_mjx.training.cli import main
 from scorpion_mjx.training.presets import (
+    IMITATE,
     PRESETS,
     ROBUST_BUDGET_ENV_STEPS,
+    ROBUST_REWARD_INSIDE_BONUS,
     TrainConfig,
     get_preset,
 )
@@ -28,14 +30,16 @@ from scorpion_mjx.training.runner import steps_layout
 
 
 # ----------------------------------------------------------------------- config and preset
-def test_robust_preset_is_fast_with_the_scenarios_drawn():
+def test_robust_preset_is_fast_from_the_imitation_with_the_scenarios_drawn():
     fast, robust = get_preset("fast"), get_preset("robust")
-    for name in ("backend", "task", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
+    for name in ("backend", "num_envs", "unroll_length", "batch_size", "num_minibatches"):
         assert getattr(robust, name) == getattr(fast, name), name
-    assert robust.randomization == "robust_climbable"
-    assert sc.get_randomization("robust_climbable").edits_model
-    assert robust.num_timesteps == ROBUST_BUDGET_ENV_STEPS > fast.num_timesteps
-    assert steps_layout(robust)["total_env_steps"] >= ROBUST_BUDGET_ENV_STEPS
+    # the paper's reward and a bonus for holding the waypoint
+    assert robust.task == {**fast.task, "reward_inside_bonus": ROBUST_REWARD_INSIDE_BONUS}
+    assert robust.randomization == "robust_faults" and robust.init_policy == IMITATE
+    assert sc.get_randomization("robust_faults").edits_model
+    assert robust.num_timesteps == ROBUST_BUDGET_ENV_STEPS
+    assert steps_layout(robust)["total_env_steps"] == ROBUST_BUDGET_ENV_STEPS
     assert steps_layout(robust)["env_steps_per_eval"] == steps_layout(fast)["env_steps_per_eval"]
     # the nominal criterion is watched but does not end a robust run
     assert robust.criterion_check and not robust.stop_at_criterion
@@ -45,16 +49,14 @@ def test_robust_preset_is_fast_with_the_scenarios_drawn():
 
 
 def test_robust_cpu_preset_is_robust_on_c_mujoco_with_its_critic():
-    from scorpion_mjx.training.presets import ROBUST_CPU_BUDGET_ENV_STEPS
-
     robust, rcpu = get_preset("robust"), get_preset("robust_cpu")
     same = ("task", "env_config", "num_envs", "unroll_length", "batch_size", "num_minibatches")
-    for name in (*same, "num_updates_per_batch", "learning_rate", "randomization"):
+    for name in (*same, "num_updates_per_batch", "learning_rate", "randomization", "init_policy"):
         assert getattr(rcpu, name) == getattr(robust, name), name
     assert rcpu.backend == "mujoco" and robust.backend == "mjx"
     assert robust.env_config["privileged_critic"] is True
-    assert robust.randomization == "robust_climbable"
-    # the same draws but for the slopes, kept to what the mechanism can climb
+    # robust and robust_climbable (which robust_faults builds on) differ in the slopes alone,
+    # kept to what the mechanism can climb
     full, climb = sc.get_randomization("robust").items, sc.get_randomization("robust_climbable")
     assert [i.scenario for i in full] == [i.scenario for i in climb.items]
     for a, b in zip(full, climb.items, strict=True):
@@ -62,13 +64,11 @@ def test_robust_cpu_preset_is_robust_on_c_mujoco_with_its_critic():
             assert a.ranges["degrees"] == (0.0, 15.0) and b.ranges["degrees"] == (0.0, 8.0)
         else:
             assert a == b
-    assert rcpu.num_timesteps == ROBUST_CPU_BUDGET_ENV_STEPS
-    layout = steps_layout(rcpu)
-    assert layout["total_env_steps"] == ROBUST_CPU_BUDGET_ENV_STEPS
-    assert layout["env_steps_per_eval"] == steps_layout(robust)["env_steps_per_eval"]
+    assert steps_layout(rcpu) == steps_layout(robust)
     assert not rcpu.criterion_check  # its workers would take the two cores from training
     rcpu.validate()
-    assert all(PRESETS[p].init_policy is None for p in PRESETS)
+    robust_presets = ("robust", "robust_cpu")
+    assert all(PRESETS[p].init_policy is None for p in PRESETS if p not in robust_presets)
 
 
 def test_config_round_trip_and_command_line_keep_the_randomization(capsys):
@@ -145,10 +145,10 @@ def test_training_env_is_randomized_and_the_eval_env_nominal():
 
     cfg = get_preset("robust").replace(env_config={"mjx_impl": "jax"})
     task = make_task(cfg)
-    assert make_training_env(cfg, task).randomization.name == "robust_climbable"
+    assert make_training_env(cfg, task).randomization.name == "robust_faults"
     assert make_training_env(cfg, task, nominal=True).randomization is None
     record = randomization_record(cfg)
-    assert record["per"] == "episode" and record["name"] == "robust_climbable"
+    assert record["per"] == "episode" and record["name"] == "robust_faults"
     assert randomization_record(get_preset("fast")) is None
 
 
@@ -362,13 +362,13 @@ def test_tiny_robust_run_on_the_cpu_records_its_randomization(tmp_path, quick_co
     result = run_training(cfg, run_dir=tmp_path / "run")
     assert result.env_steps == 80 and result.policy_path is not None
     record = json.loads((tmp_path / "run" / "config.json").read_text())
-    assert record["train"]["randomization"] == "robust_climbable"
+    assert record["train"]["randomization"] == "robust_faults"
     items = record["randomization"]["items"]
     assert record["randomization"]["per"] == "episode"
-    assert len(items) == len(sc.get_randomization("robust_climbable").items)
+    assert len(items) == len(sc.get_randomization("robust_faults").items)
     assert items[0]["scenario"].startswith("friction(") and items[0]["ranges"] == {"mu": [0.2, 1.5]}
     meta = Policy.load(result.policy_path).metadata
-    assert meta["randomized"] is True and meta["randomization"]["name"] == "robust_climbable"
+    assert meta["randomized"] is True and meta["randomization"]["name"] == "robust_faults"
     assert meta["preset"] == "robust"
 
 

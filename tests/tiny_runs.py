@@ -10,7 +10,8 @@ from typing import Any
 
 def tiny_run_config(base: Any, tmp_path: Path, **changes: Any) -> Any:
     """``base`` (a ``TrainConfig``) cut to 4 envs and 80 env steps in 2 evals, with no
-    criterion check, final evaluation, compile cache or live progress; ``changes`` on top."""
+    criterion check, final evaluation, compile cache, live progress or start policy (the
+    robust presets' imitation takes ~90 s); ``changes`` on top."""
     values = dict(
         num_envs=4,
         batch_size=4,
@@ -23,5 +24,6 @@ def tiny_run_config(base: Any, tmp_path: Path, **changes: Any) -> Any:
         compile_cache="off",
         progress_every_s=None,
         runs_root=str(tmp_path),
+        init_policy=None,
     )
     return dataclasses.replace(base, **{**values, **changes})

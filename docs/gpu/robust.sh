@@ -2,8 +2,9 @@
 # Device call: `python train.py --preset robust` on one GPU (MuJoCo Warp chosen by itself), then
 # the scenario table of its policy beside the shipped nominal policy and the heading baseline.
 #
-# The preset's budget (60.9M env steps) may not fit one call (at most ~10 min), so the run
-# lives on the machine in runs/robust-s$SEED and every call continues it: the first call from
+# The preset (since 2026-12-22: ~90 s imitating the heading controller on the host's CPU, then
+# 1.97M env steps) should fit one call with its compile; if it does not, the run lives on the
+# machine in runs/robust-s$SEED and every call continues it: the first call from
 # cold caches (its compile time is the cold one), later calls with --resume on the caches the
 # first filled, as long as the machine stays warm (a call within 30 s of the last). Each call
 # copies the run directory (logs, progress.csv, checkpoints, criterion checks, policy.npz) to

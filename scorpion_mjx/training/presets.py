@@ -46,33 +46,39 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     2: 24 / 25 at 6.39M, 23 / 25 at 12.78M on the selection seed); ``python -m
     scorpion_mjx.evaluation.sweep`` picks.
     ``python train.py`` uses this preset where JAX sees an accelerator.
-``robust`` — ``fast`` (its batch layout, observation and PPO values) with the
-    ``robust_climbable`` randomization (``scorpion_mjx.scenarios.per_episode``): every training
-    episode draws a floor friction, a slope to 8 deg, a payload, link tolerances, in some
-    episodes a weak motor or a lost foot, observation noise, one step of latency and a yaw
-    drift. Slopes stop at ``CLIMBABLE_SLOPE_DEG``, not the physics range's 15 deg
-    (``--randomization robust``): past it the waypoint uphill is out of reach for any
-    controller (the constant's comment has the heading baseline's figures), and the slope
-    target is the steepest the baseline climbs; a choice, not compared in a run. The budget,
-    ``ROBUST_BUDGET_ENV_STEPS``, is three times ``fast``'s (60.9M env steps in 93 intervals); a
-    guess, not a measurement: no GPU robust run has been made yet. Its critic sees the drawn
-    world (``EnvConfig.privileged_critic``: an asymmetric actor-critic; the policy reads the
-    task's observation alone): in this layout on a CPU (C MuJoCo, seed 0, 2026-12-18) it took
-    the run from 0-1 / 25 nominal at every checkpoint to 11.8M env steps without it to 25 / 25
-    from 7.86M with it (docs/training.md). Each checkpoint is checked
-    against the nominal criterion as the run goes, but the run does not stop there (nominal
-    success says nothing about the scenarios); ``evaluate.py --scenarios all`` on its
-    checkpoints picks (docs/training.md, "Robust training").
-``robust_cpu`` — ``robust`` for a machine without a GPU: the same layout (8,192 envs, 163,840
-    env steps per update), draws and asymmetric critic on the ``mujoco`` (C MuJoCo) backend,
-    each env on its own C model (``envs.episode_models``), for 11.1M env steps (17 intervals).
-    Measured on the 2-core CPU (2026-12-18, seed 0, docs/training.md): 4,731 s, 2,367 env
-    steps/s; the nominal criterion met at 7.86M env steps (3,523 s), 23 and 24 / 25 on the
-    unseen start seeds. The nominal criterion is not checked as it goes (its worker processes
-    would take the cores from training); ``evaluation.sweep`` and the scenario table judge the
-    checkpoints afterwards. Until 2026-12-18 this preset fine-tuned the shipped policy in the
-    ``cpu`` layout (learning rate 3e-4, 8.19M env steps); that run lost nominal precision and
-    was not robust (21 / 25 nominal; docs/training.md keeps it and its command).
+``robust`` — ``fast`` (its batch layout, observation and PPO values) in three steps, each
+    measured against the alternatives on a CPU (docs/training.md, "Robust training"):
+    1. *Imitation* (``init_policy=IMITATE``, training/imitate.py): the run first fits a
+       network of the policy's shape to the heading controller in eight scenarios (~90 s on
+       2 CPU cores); the controller holds the fault rows where every PPO policy trained from
+       scratch or from the shipped one stopped short.
+    2. *PPO under the draws*: ``robust_faults`` (``scorpion_mjx.scenarios.per_episode``):
+       every training episode draws a floor friction, a slope to 8 deg
+       (``CLIMBABLE_SLOPE_DEG``: past it the waypoint uphill is out of reach for any
+       controller), a payload, link tolerances, observation noise, latency and a yaw drift,
+       and in some episodes a weak motor, a lost foot or a dead band. The critic sees the
+       drawn world (``EnvConfig.privileged_critic``, an asymmetric actor-critic; the policy
+       reads the task's observation alone). The reward adds
+       ``ROBUST_REWARD_INSIDE_BONUS`` within 5 cm of the waypoint, so that PPO keeps the
+       imitation's hold.
+    3. A short budget, ``ROBUST_BUDGET_ENV_STEPS`` (1.97M env steps, 3 intervals): longer
+       runs lost the hold again.
+    Measured in this layout on C MuJoCo (``robust_cpu``, seed 1, 2026-12-22): its policy at
+    1.97M env steps converges in >= 24 / 25 of the paper's runs in 19 of the 20 scenario rows
+    (start seed 0; the 10 deg climb 2 / 25). Each checkpoint is checked against the nominal
+    criterion as the run goes; the run does not stop there (nominal success says nothing about the
+    scenarios): ``evaluate.py --scenarios all`` on its checkpoints picks. Until 2026-12-22
+    this preset drew ``robust_climbable`` from a fresh policy for 60.9M env steps, a budget
+    no run had measured; on a CPU that recipe reached the nominal criterion but stopped
+    short under a weak motor and a lost foot (docs/training.md keeps those runs and their
+    commands).
+``robust_cpu`` — ``robust`` on the ``mujoco`` (C MuJoCo) backend for a machine without a GPU,
+    each env on its own C model (``envs.episode_models``): the same layout (8,192 envs,
+    163,840 env steps per update), imitation, draws, critic, reward and budget. Measured on the
+    2-core CPU (2026-12-22, seed 1): ~90 s of imitation, then 2,700-3,100 env steps/s. The
+    nominal criterion is not checked as it goes (its worker processes would take the cores
+    from training). Until 2026-12-22 it trained ``robust_climbable`` from a fresh policy
+    for 11.1M env steps (4,731 s; 25 / 25 nominal from 7.86M).
 ``cpu`` — what 2 CPU cores do in about an hour on the ``mujoco`` (C MuJoCo) backend, which is
     30-100x faster than MJX on a CPU, with the ``heading_frame`` observation (as ``fast``):
     in one hour it reached 17 / 25 where the paper's observation reached 2 / 25
@@ -175,7 +181,7 @@ class TrainConfig:
     #: Start the policy and observation normaliser from this ``policy.npz`` (a fine-tune; the
     #: value network starts fresh; training/init_policy.py). None = a fresh policy;
     #: ``IMITATE`` ("imitate") = first fit a policy to the heading controller
-    #: (training/imitate.py, its defaults and this run's seed) and start from that.
+    #: (training/imitate.py with its defaults, its seed included) and start from that.
     init_policy: str | None = None
     #: Weight of the left-right mirror loss (training/mirror_loss.py): 0 = the paper's PPO;
     #: > 0 adds ``coefficient * mean ||f(mirrored s) - mirrored f(s)||^2`` of the policy
@@ -345,31 +351,36 @@ class TrainConfig:
 
 _PAPER = TrainConfig(preset="paper")
 
-#: The robust preset's budget: three times the ``fast`` preset's 31 intervals of 655,360 env
-#: steps (the robot must learn many worlds, not one), 93 intervals, 60.9M env steps. No run has
-#: measured what it needs yet (docs/training.md).
-ROBUST_BUDGET_ENV_STEPS = 3 * 20_316_160
 #: Env steps between the checkpoints of ``fast``, ``robust`` and ``robust_cpu``: 4 updates of
 #: their 163,840 env steps.
 CHECKPOINT_ENV_STEPS = 655_360
-#: The ``robust_cpu`` preset's budget: 17 intervals of 655,360 env steps (68 updates of the
-#: robust layout), what the measured run trained in 4,731 s on 2 CPU cores (2,367 env steps/s,
-#: 2026-12-18); it met the nominal criterion at 7.86M (docs/training.md).
-ROBUST_CPU_BUDGET_ENV_STEPS = 17 * CHECKPOINT_ENV_STEPS
+#: The ``robust`` and ``robust_cpu`` presets' budget: 3 intervals of 655,360 env steps (12
+#: updates) of PPO after the imitation. In the measured run (C MuJoCo, seed 1, 2026-12-22,
+#: docs/training.md) the 1.97M checkpoint was the selection seed's pick of four (0.66-2.62M):
+#: the only one >= 24 / 25 nominal, on the step field and under the weak motor, the lost foot
+#: and the noise; at 2.62M nominal and the step field fell to 23 and 22 / 25.
+ROBUST_BUDGET_ENV_STEPS = 3 * CHECKPOINT_ENV_STEPS
+#: The robust presets' reward: the paper's plus 0.02 per step within 5 cm of the waypoint
+#: (``TaskConfig.reward_inside_bonus``). Started from the imitation, which holds the waypoint,
+#: PPO without it kept moving there: 15-17 / 25 on the step field and 17-23 / 25 nominal at
+#: 0.66-5.24M env steps (selection seed 1), where with it 22-25 and 23-25 (docs/training.md).
+ROBUST_REWARD_INSIDE_BONUS = 0.02
 
 #: The fast preset with the scenarios drawn per episode (module docstring).
 _ROBUST = _PAPER.replace(
     preset="robust",
-    task={"observation": "heading_frame"},
+    task={"observation": "heading_frame", "reward_inside_bonus": ROBUST_REWARD_INSIDE_BONUS},
     # the critic sees the drawn world (module docstring): measured 0-1 / 25 without it,
     # 25 / 25 nominal from 7.9M env steps with it (this layout on a CPU, 2026-12-18)
     env_config={"privileged_critic": True},
     batch_size=256,
     num_minibatches=32,
-    # slopes to 8 deg: what the mechanism climbs (module docstring)
-    randomization="robust_climbable",
+    # slopes to 8 deg (what the mechanism climbs), the drive faults more often (docstring)
+    randomization="robust_faults",
+    # PPO starts from an imitation of the heading controller, fitted at the run's start
+    init_policy=IMITATE,
     num_timesteps=ROBUST_BUDGET_ENV_STEPS,
-    num_evals=94,
+    num_evals=ROBUST_BUDGET_ENV_STEPS // CHECKPOINT_ENV_STEPS + 1,
     run_evals=False,
     # The nominal criterion is checked as the run goes (a progress signal) but does not
     # end it: meeting it nominally says nothing about the scenarios.
@@ -401,8 +412,6 @@ PRESETS: dict[str, TrainConfig] = {
     "robust_cpu": _ROBUST.replace(
         preset="robust_cpu",
         backend="mujoco",
-        num_timesteps=ROBUST_CPU_BUDGET_ENV_STEPS,
-        num_evals=ROBUST_CPU_BUDGET_ENV_STEPS // CHECKPOINT_ENV_STEPS + 1,
         # the criterion's worker processes would take the two cores from training; the sweep
         # (evaluation.sweep) and the scenario table judge the checkpoints afterwards
         criterion_check=False,

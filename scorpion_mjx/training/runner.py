@@ -472,14 +472,13 @@ def run_training(
     restore_value_fn = True
     init_policy = cfg.init_policy
     if restore_params is None and init_policy == IMITATE:
-        # the start is fitted here, to the heading controller, and kept in the run directory
+        # the start is fitted here, to the heading controller, and kept in the run directory;
+        # with imitate's own seed, so that the run's seed varies PPO alone
         from scorpion_mjx.training.imitate import ImitationConfig, write_imitation
 
         init_policy = str(run_dir / IMITATION_POLICY_NAME)
         log(f"imitating the heading controller (training/imitate.py) into {init_policy}")
-        write_imitation(
-            ImitationConfig(observation=task.observation, seed=cfg.seed), init_policy, log
-        )
+        write_imitation(ImitationConfig(observation=task.observation), init_policy, log)
     if restore_params is None and init_policy is not None:
         # a fine-tune: policy and normaliser from the file, a fresh value network
         from scorpion_mjx.training.init_policy import restore_params_from_policy
