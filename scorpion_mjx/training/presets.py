@@ -63,11 +63,13 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
        imitation's hold.
     3. A short budget, ``ROBUST_BUDGET_ENV_STEPS`` (1.97M env steps, 3 intervals): longer
        runs lost the hold again.
-    Measured in this layout on C MuJoCo (``robust_cpu``, seed 1, 2026-12-22): its policy at
-    1.97M env steps converges in >= 24 / 25 of the paper's runs in 19 of the 20 scenario rows
-    (start seed 0; the 10 deg climb 2 / 25). Each checkpoint is checked against the nominal
-    criterion as the run goes; the run does not stop there (nominal success says nothing about the
-    scenarios): ``evaluate.py --scenarios all`` on its checkpoints picks. Until 2026-12-22
+    Measured in this layout on C MuJoCo (seed 1, 2026-12-22, start seed 0): the run this
+    recipe was picked from converges in >= 24 / 25 of the paper's runs in 19 of the 20
+    scenario rows at 1.97M env steps (the 10 deg climb 2 / 25); ``robust_cpu --seed 1``
+    itself, its imitation fitted afresh, in 16 (every fault row; rough ground 23, steps 22,
+    noise 23 / 25). Each checkpoint is checked against the nominal criterion as the run goes;
+    the run does not stop there (nominal success says nothing about the scenarios):
+    ``evaluate.py --scenarios all`` on its checkpoints picks. Until 2026-12-22
     this preset drew ``robust_climbable`` from a fresh policy for 60.9M env steps, a budget
     no run had measured; on a CPU that recipe reached the nominal criterion but stopped
     short under a weak motor and a lost foot (docs/training.md keeps those runs and their
@@ -75,7 +77,8 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
 ``robust_cpu`` — ``robust`` on the ``mujoco`` (C MuJoCo) backend for a machine without a GPU,
     each env on its own C model (``envs.episode_models``): the same layout (8,192 envs,
     163,840 env steps per update), imitation, draws, critic, reward and budget. Measured on the
-    2-core CPU (2026-12-22, seed 1): ~90 s of imitation, then 2,700-3,100 env steps/s. The
+    2-core CPU (2026-12-22, seed 1): 894 s in all, 68 s of it the imitation; 2,432 env steps/s
+    with evaluations sharing the cores (2,953 in a run alone). The
     nominal criterion is not checked as it goes (its worker processes would take the cores
     from training). Until 2026-12-22 it trained ``robust_climbable`` from a fresh policy
     for 11.1M env steps (4,731 s; 25 / 25 nominal from 7.86M).
