@@ -456,6 +456,26 @@ def run_training(
         if per_eval and per_eval % per_update == 0:
             layout["env_steps_per_eval"] = per_eval
             layout["updates_per_eval"] = per_eval // per_update
+
+    def start_from(path: str | os.PathLike) -> Any:
+        """A fine-tune's start: policy and normaliser from the file, a fresh value network."""
+        from scorpion_mjx.training.init_policy import restore_params_from_policy
+
+        log(f"starting the policy from {path} (the value network starts fresh)")
+        return restore_params_from_policy(
+            path,
+            log=log,
+            observation_size=task.observation_size,
+            action_size=task.action_size,
+            hidden_sizes=tuple(cfg.policy_hidden_sizes),
+            activation=cfg.activation,
+            observation=task.observation,
+        )
+
+    restore_value_fn = True
+    if restore_params is None and cfg.init_policy not in (None, IMITATE):
+        # before the run directory exists: a file that does not fit the run leaves nothing
+        restore_params, restore_value_fn = start_from(cfg.init_policy), False
     # absolute: Orbax refuses relative checkpoint paths
     run_dir = (Path(run_dir) if run_dir is not None else new_run_dir(cfg)).resolve()
     if proc_id != 0:
@@ -468,32 +488,15 @@ def run_training(
             "or choose another --run-dir"
         )
     run_dir.mkdir(parents=True, exist_ok=True)
-
-    restore_value_fn = True
-    init_policy = cfg.init_policy
-    if restore_params is None and init_policy == IMITATE:
+    if restore_params is None and cfg.init_policy == IMITATE:
         # the start is fitted here, to the heading controller, and kept in the run directory;
         # with imitate's own seed, so that the run's seed varies PPO alone
         from scorpion_mjx.training.imitate import ImitationConfig, write_imitation
 
-        init_policy = str(run_dir / IMITATION_POLICY_NAME)
-        log(f"imitating the heading controller (training/imitate.py) into {init_policy}")
-        write_imitation(ImitationConfig(observation=task.observation), init_policy, log)
-    if restore_params is None and init_policy is not None:
-        # a fine-tune: policy and normaliser from the file, a fresh value network
-        from scorpion_mjx.training.init_policy import restore_params_from_policy
-
-        log(f"starting the policy from {init_policy} (the value network starts fresh)")
-        restore_params = restore_params_from_policy(
-            init_policy,
-            log=log,
-            observation_size=task.observation_size,
-            action_size=task.action_size,
-            hidden_sizes=tuple(cfg.policy_hidden_sizes),
-            activation=cfg.activation,
-            observation=task.observation,
-        )
-        restore_value_fn = False
+        path = run_dir / IMITATION_POLICY_NAME
+        log(f"imitating the heading controller (training/imitate.py) into {path}")
+        write_imitation(ImitationConfig(observation=task.observation), path, log)
+        restore_params, restore_value_fn = start_from(path), False
 
     per_eval = layout["env_steps_per_eval"]
     remaining = cfg.num_timesteps - offset
