@@ -216,3 +216,12 @@ def test_the_log_names_the_mjx_implementation_a_run_steps():
     assert describe_physics(smoke.replace(env="pointmass", backend="mjx")) == (
         "env=pointmass backend=mjx"
     )
+
+
+def test_a_bad_task_option_is_refused_before_the_run(capsys):
+    with pytest.raises(ValueError, match="task: TaskConfig.observation='bogus'"):
+        get_preset("smoke").replace(task={"observation": "bogus"}).validate()
+    with pytest.raises(ValueError, match="unknown TaskConfig keys"):
+        get_preset("smoke").replace(task={"no_such_key": 1}).validate()
+    assert main(["--preset", "smoke", "--task", "observation=bogus", "--print-config"]) == 2
+    assert "TaskConfig.observation='bogus'" in capsys.readouterr().err

@@ -318,6 +318,12 @@ class TrainConfig:
             errs.append(
                 f"mirror_loss needs env=scorpion (the robot's left-right mirror), got {self.env}"
             )
+        from scorpion_mjx.task import TaskConfig  # NumPy only: cheap to check here
+
+        try:  # the run would raise this only after setting up; say it before
+            TaskConfig.from_dict({**TaskConfig().to_dict(), **self.task})
+        except (TypeError, ValueError) as exc:
+            errs.append(f"task: {exc}")
         if self.init_policy == IMITATE:
             if self.env != "scorpion":
                 errs.append(f"init_policy={IMITATE} needs env=scorpion, got {self.env}")
