@@ -109,7 +109,10 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from scorpion_mjx.task import TaskConfig
 
 BACKENDS = ("mjx", "mujoco")
 ENVS = ("scorpion", "pointmass")
@@ -237,6 +240,15 @@ class TrainConfig:
     def replace(self, **changes: Any) -> TrainConfig:
         return dataclasses.replace(self, **changes)
 
+    def task_config(self) -> TaskConfig:
+        """The run's ``scorpion_mjx.task.TaskConfig``: its defaults with ``task`` laid over them.
+
+        The one place that merge happens: ``validate`` checks it, the runner builds the task
+        from it. Raises TypeError / ValueError on an unknown field or a bad value."""
+        from scorpion_mjx.task import TaskConfig  # NumPy only: cheap to build here
+
+        return TaskConfig.from_dict({**TaskConfig().to_dict(), **self.task})
+
     def validate(self, device_count: int = 1) -> None:
         """Raise ValueError naming every inconsistent setting."""
         errs = []
@@ -318,10 +330,8 @@ class TrainConfig:
             errs.append(
                 f"mirror_loss needs env=scorpion (the robot's left-right mirror), got {self.env}"
             )
-        from scorpion_mjx.task import TaskConfig  # NumPy only: cheap to check here
-
         try:  # the run would raise this only after setting up; say it before
-            TaskConfig.from_dict({**TaskConfig().to_dict(), **self.task})
+            self.task_config()
         except (TypeError, ValueError) as exc:
             errs.append(f"task: {exc}")
         if self.init_policy == IMITATE:

@@ -71,10 +71,8 @@ class CriterionReached(WallBudgetReached):
 # environment
 # ----------------------------------------------------------------------------------------
 def make_task(cfg: TrainConfig):
-    from scorpion_mjx.task import TaskConfig
-
-    base = TaskConfig().to_dict()
-    return TaskConfig.from_dict({**base, **cfg.task})
+    """The run's task config (``TrainConfig.task_config``)."""
+    return cfg.task_config()
 
 
 def make_training_env(cfg: TrainConfig, task: Any, *, nominal: bool = False) -> Any:
