@@ -275,7 +275,7 @@ class ReplayEnv:
     def step(self, action: Sequence[float]) -> tuple[np.ndarray, float, bool, dict[str, Any]]:
         """One control step (``substeps`` physics steps with the action held)."""
         action = np.asarray(action, dtype=np.float64).reshape(self.cfg.action_size)
-        _, bad = task.sanitize_action(action, np)
+        clean, bad = task.sanitize_action(action, np)
         self._apply_controls(action)
         diverged = self._advance()
         self.steps += 1
@@ -285,7 +285,7 @@ class ReplayEnv:
         terminated = invalid or diverged
         obs = self.observation()
         dist = self.distance_cm()
-        reward = float(task.reward(self.base_pos_m, self.target_cm, self.cfg, np))
+        reward = float(task.reward(self.base_pos_m, self.target_cm, self.cfg, np, action=clean))
         penalty = 0.0
         if terminated:
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)

@@ -55,11 +55,20 @@ class TaskConfig:
     #: Not the paper's (0 = its reward): a reward added on every step the base is within
     #: ``reward_inside_cm`` of the target. The paper's reward is linear, so holding the waypoint
     #: is worth only 0.002 per cm per step more than stopping just outside the criterion's
-    #: margin. A bonus of 0.02 makes the inside worth as much as 10 cm; under the robust draws
-    #: on a CPU it did not help (2026-12-18, docs/training.md), and no preset sets it.
+    #: margin. A bonus of 0.02 makes the inside worth as much as 10 cm. From a fresh policy
+    #: under the robust draws it did not help (2026-12-18); from the imitation of the heading
+    #: controller it kept the hold that the paper's reward lost (2026-12-22, docs/training.md),
+    #: and the robust presets set it.
     reward_inside_bonus: float = 0.0
-    #: Radius (cm) of that bonus: the paper's criterion margin.
+    #: Radius (cm) of that bonus and of ``reward_inside_action``: the criterion's margin.
     reward_inside_cm: float = 5.0
+    #: Not the paper's (0 = off): on every step the base is within ``reward_inside_cm`` of the
+    #: target, minus this times ``|M_L| + |M_R|`` (the motor actions, tail excluded). Why: a
+    #: policy that holds the waypoint with small corrective commands holds only in the engine
+    #: it was trained in, where those commands move the robot as they did in training;
+    #: standing still once there holds in every engine (the heading controller stops inside
+    #: 2.5 cm). Needs the action: ``reward(..., action=)``.
+    reward_inside_action: float = 0.0
     #: One control step (s) and the episode length in control steps (50 s).
     control_dt: float = 0.1
     episode_steps: int = 500
@@ -91,6 +100,11 @@ class TaskConfig:
             raise ValueError(
                 "TaskConfig.reward_inside_bonus must be >= 0 and reward_inside_cm > 0; got "
                 f"{self.reward_inside_bonus!r}, {self.reward_inside_cm!r}"
+            )
+        if not (math.isfinite(self.reward_inside_action) and self.reward_inside_action >= 0):
+            raise ValueError(
+                "TaskConfig.reward_inside_action must be finite and >= 0; got "
+                f"{self.reward_inside_action!r}"
             )
 
     @property
@@ -351,13 +365,24 @@ def action_fields(cfg: TaskConfig) -> tuple[ActionField, ...]:
     )
 
 
-def reward(base_pos_m: Any, target_cm: Any, cfg: TaskConfig, xp: Any) -> Any:
+def reward(base_pos_m: Any, target_cm: Any, cfg: TaskConfig, xp: Any, action: Any = None) -> Any:
     """r_t = -2e-3 * ||(x, y)|| in cm, in the frame shifted to the waypoint (eq. 4), plus
-    ``reward_inside_bonus`` within ``reward_inside_cm`` of it (0 by default: the paper's)."""
+    ``reward_inside_bonus`` and minus ``reward_inside_action * (|M_L| + |M_R|)`` within
+    ``reward_inside_cm`` of it (both 0 by default: the paper's reward).
+
+    ``action``: the step's (sanitized) action ``(..., 3)``; needed only where
+    ``cfg.reward_inside_action`` is set (ValueError without it)."""
     dist = distance_cm(base_pos_m, target_cm, xp)
     r = cfg.reward_per_cm * dist
     if cfg.reward_inside_bonus:
         r = r + xp.where(dist < cfg.reward_inside_cm, cfg.reward_inside_bonus, 0.0)
+    if cfg.reward_inside_action:
+        if action is None:
+            raise ValueError("TaskConfig.reward_inside_action is set: reward() needs the action")
+        if action.shape[-1] != cfg.action_size:
+            raise ValueError(f"action: last axis {action.shape[-1]} != {cfg.action_size}")
+        effort = xp.abs(action[..., 0]) + xp.abs(action[..., 1])
+        r = r - xp.where(dist < cfg.reward_inside_cm, cfg.reward_inside_action * effort, 0.0)
     return r
 
 

@@ -51,16 +51,29 @@ def _grid_actions(n: int, seed: int = 0) -> np.ndarray:
     return (np.round(a * 64.0) / 64.0).astype(np.float32)
 
 
-@pytest.fixture(scope="module", params=["paper", "heading_frame_cranks"])
+#: The task variants the lockstep runs: the paper's observation; the one that reads the cranks'
+#: speeds (qvel through each engine's own path); the robust presets' reward terms (the inside
+#: bonus and the motor-effort cost, which read the action), started inside their radius.
+TASK_VARIANTS = {
+    "paper": {},
+    "heading_frame_cranks": {"observation": "heading_frame_cranks"},
+    "inside_terms": {
+        "observation": "heading_frame",
+        "reward_inside_bonus": 0.02,
+        "reward_inside_action": 0.05,
+    },
+}
+
+
+@pytest.fixture(scope="module", params=list(TASK_VARIANTS))
 def engines(request):
-    """Both engines on the paper's observation and on the one that reads the cranks' speeds
-    (qvel through each engine's own path)."""
+    """Both engines on one of ``TASK_VARIANTS``."""
     envs = pytest.importorskip("scorpion_mjx.envs", reason="scorpion_mjx.envs needs brax/jax")
     import dataclasses
 
     import jax
 
-    cfg = dataclasses.replace(EXACT_SCALES, observation=request.param)
+    cfg = dataclasses.replace(EXACT_SCALES, **TASK_VARIANTS[request.param])
     env = envs.make_env(backend="mujoco", task=cfg, model_path=MODEL)
     rep = ReplayEnv(MODEL, task_config=cfg)
     return env, rep, jax.jit(env.reset_to), jax.jit(env.step)
@@ -72,6 +85,10 @@ def test_replay_matches_env_mujoco_backend(engines):
     env, rep, reset_to, step = engines
     assert rep.substeps == env.substeps
     start, yaw, target = (30.0, -20.0), 0.4, (10.0, 5.0)
+    inside_terms = bool(rep.cfg.reward_inside_action)
+    if inside_terms:  # start 1.5 cm from the waypoint, walking through its 5 cm radius
+        target = (31.2, -19.1)
+    inside_steps = 0
     st = reset_to(jnp.asarray(start), jnp.asarray(yaw), jnp.asarray(target))
     obs = rep.reset(start_xy_cm=start, yaw=yaw, target_cm=target)
     np.testing.assert_allclose(np.asarray(st.pipeline_state.qpos), rep.data.qpos, atol=1e-6)
@@ -90,6 +107,9 @@ def test_replay_matches_env_mujoco_backend(engines):
         )
         np.testing.assert_allclose(np.asarray(st.obs), obs, atol=2e-6, err_msg=f"step {i}")
         assert float(st.reward) == pytest.approx(reward, abs=1e-6), f"step {i}"
+        inside_steps += rep.distance_cm() < rep.cfg.reward_inside_cm
+    if inside_terms:  # the terms were exercised, not only compared at zero
+        assert inside_steps >= 3
 
 
 def test_controls_match_at_the_papers_scales():

@@ -46,6 +46,35 @@ def test_inside_bonus_is_off_by_default_and_added_only_inside_its_radius():
     )
 
 
+def test_inside_action_cost_is_off_by_default_and_charges_motor_effort_only_inside():
+    cfg = task.TaskConfig(reward_inside_action=0.05, reward_inside_cm=5.0)
+    target = np.zeros(2)
+    pos = np.array([[0.03, -0.04, 0.1], [0.0299, -0.0399, 0.1], [0.0, 0.0, 0.1]])  # 5, <5, 0 cm
+    action = np.array([[1.0, -1.0, 0.5], [0.2, -0.1, 1.0], [0.0, 0.0, -1.0]])
+    paper = task.reward(pos, target, CFG, np)
+    np.testing.assert_allclose(task.reward(pos, target, CFG, np, action=action), paper)
+    # outside: nothing; inside: 0.05 * (|M_L| + |M_R|), the tail not counted
+    expected = paper - [0.0, 0.05 * 0.3, 0.0]
+    np.testing.assert_allclose(task.reward(pos, target, cfg, np, action=action), expected)
+    np.testing.assert_allclose(
+        np.asarray(
+            task.reward(jnp.asarray(pos), jnp.asarray(target), cfg, jnp, jnp.asarray(action))
+        ),
+        expected,
+        rtol=1e-5,
+    )
+    with pytest.raises(ValueError, match="needs the action"):
+        task.reward(pos, target, cfg, np)
+    with pytest.raises(ValueError, match="last axis"):
+        task.reward(pos, target, cfg, np, action=action[:, :2])
+
+
+@pytest.mark.parametrize("value", [-0.01, float("nan"), float("inf")])
+def test_inside_action_cost_rejects_a_negative_or_non_finite_weight(value):
+    with pytest.raises(ValueError, match="reward_inside_action"):
+        task.TaskConfig(reward_inside_action=value)
+
+
 @pytest.mark.parametrize("values", [{"reward_inside_bonus": -0.1}, {"reward_inside_cm": 0.0}])
 def test_inside_bonus_rejects_a_negative_bonus_or_an_empty_radius(values):
     with pytest.raises(ValueError, match="reward_inside"):

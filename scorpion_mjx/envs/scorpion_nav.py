@@ -454,7 +454,9 @@ class ScorpionNav(brax_base.Env):
         zero = jnp.zeros(())
         return {
             "distance_cm": task.distance_cm(pos, target_cm, jnp),
-            "reward": task.reward(pos, target_cm, self.task, jnp),
+            "reward": task.reward(
+                pos, target_cm, self.task, jnp, action=jnp.zeros(self.task.action_size, zero.dtype)
+            ),
             "speed_cm_s": zero,
             "invalid": zero,
             "nan_actions": zero,
@@ -593,7 +595,7 @@ class ScorpionNav(brax_base.Env):
         steps_before = steps
         owns_episode = _EPISODE_WRAPPER_KEY not in info
         penalty = task.termination_penalty(steps, cfg, jnp)
-        paper_reward = task.reward(pos, target, cfg, jnp)
+        paper_reward = task.reward(pos, target, cfg, jnp, action=clean)
         reward = jnp.where(invalid, penalty, paper_reward)
         done = invalid
         if owns_episode:

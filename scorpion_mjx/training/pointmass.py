@@ -60,7 +60,7 @@ class PointMassEnv(Env):
         pos, yaw = state.pipeline_state[:3], state.pipeline_state[3]
         vel = jnp.concatenate([clean[:2] * self.speed_m_s, jnp.zeros(1)])
         pos = pos + vel * self.task.control_dt
-        reward = T.reward(pos, jnp.zeros(2), self.task, jnp)
+        reward = T.reward(pos, jnp.zeros(2), self.task, jnp, action=clean)
         metrics = {
             "distance_cm": T.distance_cm(pos, jnp.zeros(2), jnp),
             "reward": reward,
