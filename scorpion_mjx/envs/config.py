@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 BACKENDS: tuple[str, ...] = ("mjx", "mujoco")
@@ -72,8 +73,22 @@ class EnvConfig:
     #: on, which the policy cannot see (``ScorpionNav.privileged_observation``). Training only;
     #: the shipped policy still reads the task's observation alone.
     privileged_critic: bool = False
+    #: Share of training resets that start within ``near_start_cm`` of the waypoint (uniform
+    #: over that disc, any heading) instead of the task's start distribution; 0 = the paper's
+    #: starts only. Training only (evaluations draw ``task.start_pose``). Why: a policy that
+    #: reaches the waypoint has seldom been trained with it close behind or beside itself, and
+    #: in PyBullet the robust policy walked away from there (docs/training.md, "Standing still
+    #: at the waypoint"); starts inside the margin train standing still around it.
+    near_start_share: float = 0.0
+    near_start_cm: float = 5.0
 
     def __post_init__(self) -> None:
+        if not (0.0 <= self.near_start_share <= 1.0):
+            raise ValueError(
+                f"EnvConfig.near_start_share must be in [0, 1], got {self.near_start_share!r}"
+            )
+        if not (math.isfinite(self.near_start_cm) and self.near_start_cm > 0):
+            raise ValueError(f"EnvConfig.near_start_cm must be > 0, got {self.near_start_cm!r}")
         if len(self.target_cm) != 2:
             raise ValueError(f"EnvConfig.target_cm must have 2 entries, got {self.target_cm!r}")
         if self.target_half_cm < 0:

@@ -437,11 +437,24 @@ class ScorpionNav(brax_base.Env):
         return self.physics.init(qpos, qvel, ctrl, forward=forward)
 
     def _random_start(self, key: jax.Array, forward: bool = True) -> Any:
-        xy_cm, yaw = self._start_pose(key)
+        xy_cm, yaw = self._start_pose(key, jnp.asarray(self.config.target_cm))
         return self._place(xy_cm, yaw, forward=forward)
 
-    def _start_pose(self, key: jax.Array) -> tuple[jax.Array, jax.Array]:
-        return task.start_pose(jax.random.uniform(key, (3,)), self.task, jnp)
+    def _start_pose(self, key: jax.Array, target_cm: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """The task's start (``task.start_pose``); with ``EnvConfig.near_start_share``, that
+        share of them moved to within ``near_start_cm`` of ``target_cm`` (heading kept: it is
+        uniform already). Off, the draw is the task's alone, from the same key."""
+        xy, yaw = task.start_pose(jax.random.uniform(key, (3,)), self.task, jnp)
+        share = self.config.near_start_share
+        if not share:
+            return xy, yaw
+        u = jax.random.uniform(jax.random.fold_in(key, 7), (3,), dtype=xy.dtype)
+        radius = self.config.near_start_cm * jnp.sqrt(u[0])  # uniform over the disc
+        angle = 2.0 * jnp.pi * u[1]
+        near = jnp.asarray(target_cm, xy.dtype) + radius * jnp.stack(
+            [jnp.cos(angle), jnp.sin(angle)]
+        )
+        return jnp.where(u[2] < share, near, xy), yaw
 
     def _draw_target(self, key: jax.Array) -> jax.Array:
         if self.config.random_target:
@@ -505,7 +518,7 @@ class ScorpionNav(brax_base.Env):
         """
         rng, k_start, k_target = jax.random.split(rng, 3)
         target = self._draw_target(k_target)
-        xy_cm, yaw = self._start_pose(k_start)
+        xy_cm, yaw = self._start_pose(k_start, target)
         ps = self._place(xy_cm, yaw, forward=forward)
         return self._state(ps, rng, target, xy_cm, yaw)
 
@@ -576,7 +589,7 @@ class ScorpionNav(brax_base.Env):
         # env. Its derived quantities are not recomputed (that would compile and run a second
         # forward pass every step); the next physics step recomputes them from qpos/qvel.
         rng, key = jax.random.split(info["rng"])
-        fresh_xy, fresh_yaw = self._start_pose(key)
+        fresh_xy, fresh_yaw = self._start_pose(key, info["target_cm"])
         fresh = self._place(fresh_xy, fresh_yaw, forward=False)
         ps = self.physics.where(invalid, fresh, ps)
         noise_key = None
