@@ -63,11 +63,12 @@ class TaskConfig:
     #: Radius (cm) of that bonus and of ``reward_inside_action``: the criterion's margin.
     reward_inside_cm: float = 5.0
     #: Not the paper's (0 = off): on every step the base is within ``reward_inside_cm`` of the
-    #: target, minus this times ``|M_L| + |M_R|`` (the motor actions, tail excluded). Why: a
-    #: policy that holds the waypoint with small corrective commands holds only in the engine
-    #: it was trained in, where those commands move the robot as they did in training;
-    #: standing still once there holds in every engine (the heading controller stops inside
-    #: 2.5 cm). Needs the action: ``reward(..., action=)``.
+    #: target, minus this times ``|M_L| + |M_R|`` (the motor actions, tail excluded). Why: the
+    #: robust policy held the waypoint with small corrective commands, which move the robot
+    #: differently in C MuJoCo and PyBullet; the heading controller stands still inside 2.5 cm.
+    #: Measured 2026-12-22 (docs/training.md, "Standing still at the waypoint"): 0.05 and 0.1
+    #: kept the C MuJoCo rows, PyBullet nominal 23 and 19 / 25 (21 without): no preset sets it.
+    #: Needs the action: ``reward(..., action=)``.
     reward_inside_action: float = 0.0
     #: One control step (s) and the episode length in control steps (50 s).
     control_dt: float = 0.1

@@ -150,6 +150,10 @@ def test_training_env_is_randomized_and_the_eval_env_nominal():
     record = randomization_record(cfg)
     assert record["per"] == "episode" and record["name"] == "robust_faults"
     assert randomization_record(get_preset("fast")) is None
+    # near starts are training's: Brax's evals start where the task does
+    near = cfg.replace(env_config={"mjx_impl": "jax", "near_start_share": 0.25})
+    assert make_training_env(near, task).config.near_start_share == 0.25
+    assert make_training_env(near, task, nominal=True).config.near_start_share == 0.0
 
 
 # ------------------------------------------------------------------- per-episode draws

@@ -75,7 +75,9 @@ class EnvConfig:
     privileged_critic: bool = False
     #: Share of training resets that start within ``near_start_cm`` of the waypoint (uniform
     #: over that disc, any heading) instead of the task's start distribution; 0 = the paper's
-    #: starts only. Training only (evaluations draw ``task.start_pose``). Why: a policy that
+    #: starts only. Training only: the evaluations and criterion checks (C MuJoCo) and Brax's
+    #: in-training evals (``runner.make_training_env(nominal=True)``) start from
+    #: ``task.start_pose``. Why: a policy that
     #: reaches the waypoint has seldom been trained with it close behind or beside itself, and
     #: in PyBullet the robust policy walked away from there (docs/training.md, "Standing still
     #: at the waypoint"); starts inside the margin train standing still around it.

@@ -89,6 +89,8 @@ def make_training_env(cfg: TrainConfig, task: Any, *, nominal: bool = False) -> 
             f"exercise the training stack without it ({exc})"
         ) from exc
     env_cfg = EnvConfig.from_dict(resolved_env_config(cfg))
+    if nominal:  # the task's own starts for Brax's evals
+        env_cfg = dataclasses.replace(env_cfg, near_start_share=0.0)
     if env_cfg.mjx_impl == "warp" and "warp_worlds" not in (cfg.env_config or {}):
         # Warp's contact buffer is shared by the batch: size it for the larger of the
         # training and evaluation batches.
@@ -544,9 +546,11 @@ def run_training(
     eval_env = None
     if env is None:
         env = make_training_env(cfg, task)
-        if cfg.randomization is not None and cfg.run_evals:
-            # Brax's evals measure the nominal task (the paper's); the scenarios' own table is
-            # evaluate.py --scenarios. (Brax would randomize them too under randomization_fn.)
+        near_starts = resolved_env_config(cfg).get("near_start_share", 0.0)
+        if (cfg.randomization is not None or near_starts) and cfg.run_evals:
+            # Brax's evals measure the nominal task (the paper's, from its starts); the
+            # scenarios' own table is evaluate.py --scenarios. (Brax would randomize them too
+            # under randomization_fn.)
             eval_env = make_training_env(cfg, task, nominal=True)
     if os.environ.get("SCORPION_MJX_XLA_NOTE") and jax.default_backend() == "gpu":
         log(os.environ["SCORPION_MJX_XLA_NOTE"])
