@@ -80,7 +80,9 @@ class EnvConfig:
     #: ``task.start_pose``. Why: a policy that
     #: reaches the waypoint has seldom been trained with it close behind or beside itself, and
     #: in PyBullet the robust policy walked away from there (docs/training.md, "Standing still
-    #: at the waypoint"); starts inside the margin train standing still around it.
+    #: at the waypoint"); starts inside the margin train standing still around it. Measured
+    #: 2026-12-22 (a quarter, with ``reward_inside_action=0.05``): PyBullet nominal 20 / 25 (21
+    #: without), C MuJoCo noise 18 / 25 (24): no preset sets it.
     near_start_share: float = 0.0
     near_start_cm: float = 5.0
 
