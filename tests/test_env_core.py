@@ -288,8 +288,8 @@ def test_random_target(model_path):
 
 def test_near_starts_put_their_share_within_the_radius_any_heading(model_path):
     """``near_start_share``: that share of resets begins within ``near_start_cm`` of the
-    (random) waypoint, headings still spread; off, the starts are the task's from the same
-    keys; the auto-reset after invalid physics draws through the same path."""
+    (random) waypoint, headings still spread; every other start is the task's draw from the
+    same key, and the waypoints are drawn as before."""
     keys = jax.random.split(jax.random.PRNGKey(11), 64)
     cfg = EnvConfig(random_target=True, target_half_cm=50.0)
     base = make_env("mujoco", config=cfg, model_path=model_path)
@@ -300,26 +300,25 @@ def test_near_starts_put_their_share_within_the_radius_any_heading(model_path):
     )
     a = base._qadr
 
-    def starts(env, with_yaw=False):
-        s = jax.jit(jax.vmap(env.reset))(keys)
+    def starts(reset):
+        s = reset(keys)
         qpos = np.asarray(s.pipeline_state.qpos)
-        xy = qpos[:, a : a + 2] * 100
-        if with_yaw:
-            return xy, np.asarray(s.info["target_cm"]), task.quat_to_rpy(qpos[:, a + 3 : a + 7], np)
-        return xy, np.asarray(s.info["target_cm"])
+        rpy = task.quat_to_rpy(qpos[:, a + 3 : a + 7], np)
+        return qpos[:, a : a + 2] * 100, np.asarray(s.info["target_cm"]), rpy
 
-    xy0, t0 = starts(base)
-    xy1, t1, rpy1 = starts(near, with_yaw=True)
+    base_reset = jax.jit(jax.vmap(base.reset))
+    xy0, t0, _ = starts(base_reset)
+    xy1, t1, rpy1 = starts(jax.jit(jax.vmap(near.reset)))
     np.testing.assert_array_equal(t0, t1)  # the waypoints are drawn as before
     d0, d1 = np.linalg.norm(xy0 - t0, axis=1), np.linalg.norm(xy1 - t1, axis=1)
-    moved = ~np.isclose(xy0, xy1).all(axis=1)
+    moved = d1 <= 4.0 + 1e-4
     assert 16 <= moved.sum() <= 48  # about half of 64
-    assert np.all(d1[moved] <= 4.0 + 1e-4)
     assert np.ptp(rpy1[moved, 2]) > 4.0  # headings over most of the circle
+    # the others are the task's starts from the same keys, unmoved
+    np.testing.assert_allclose(xy1[~moved], xy0[~moved], rtol=1e-5, atol=1e-4)
     np.testing.assert_allclose(d1[~moved], d0[~moved], rtol=1e-5)
     assert np.mean(d0 <= 4.0) < 0.05  # the task's starts are seldom that close
-    # unmoved starts are the task's from the same keys: off is the old draw
-    np.testing.assert_allclose(xy0, np.asarray(starts(base)[0]))
+    np.testing.assert_allclose(xy0, starts(base_reset)[0])  # the draw is deterministic
     with pytest.raises(ValueError, match="near_start_share"):
         EnvConfig(near_start_share=1.5)
     with pytest.raises(ValueError, match="near_start_cm"):

@@ -436,10 +436,6 @@ class ScorpionNav(brax_base.Env):
         ctrl = self.controls(jnp.zeros(self.action_size, qpos.dtype))
         return self.physics.init(qpos, qvel, ctrl, forward=forward)
 
-    def _random_start(self, key: jax.Array, forward: bool = True) -> Any:
-        xy_cm, yaw = self._start_pose(key, jnp.asarray(self.config.target_cm))
-        return self._place(xy_cm, yaw, forward=forward)
-
     def _start_pose(self, key: jax.Array, target_cm: jax.Array) -> tuple[jax.Array, jax.Array]:
         """The task's start (``task.start_pose``); with ``EnvConfig.near_start_share``, that
         share of them moved to within ``near_start_cm`` of ``target_cm`` (heading kept: it is

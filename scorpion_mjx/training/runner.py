@@ -546,7 +546,7 @@ def run_training(
     eval_env = None
     if env is None:
         env = make_training_env(cfg, task)
-        near_starts = resolved_env_config(cfg).get("near_start_share", 0.0)
+        near_starts = (cfg.env_config or {}).get("near_start_share", 0.0)
         if (cfg.randomization is not None or near_starts) and cfg.run_evals:
             # Brax's evals measure the nominal task (the paper's, from its starts); the
             # scenarios' own table is evaluate.py --scenarios. (Brax would randomize them too

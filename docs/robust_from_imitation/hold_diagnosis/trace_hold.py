@@ -30,6 +30,7 @@ import numpy as np
 
 from scorpion_mjx import task
 from scorpion_mjx.evaluation.bullet_replay import BulletReplayEnv
+from scorpion_mjx.evaluation.metrics import run_metrics
 from scorpion_mjx.evaluation.protocols import draw_starts
 from scorpion_mjx.policy import Policy
 from scorpion_mjx.replay import ReplayEnv
@@ -69,18 +70,18 @@ def stiff_servo(args: argparse.Namespace) -> None:
         a = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
         env.model.actuator_gainprm[a, 0] *= args.factor
         env.model.actuator_biasprm[a, 2] *= args.factor
-    window = round(10.0 / cfg.control_dt)
     held, finals = 0, []
     for i in range(args.runs):
         obs = env.reset(start_xy_cm=xy[i], yaw=float(yaw[i]), target_cm=(0.0, 0.0))
-        dist = []
-        for _ in range(args.steps):
+        dist = np.full(args.steps + 1, np.nan)  # NaN after an invalid-physics end
+        dist[0] = env.distance_cm()
+        for k in range(args.steps):
             obs, _, done, _ = env.step(np.asarray(policy(obs)))
-            dist.append(env.distance_cm())
             if done:
                 break
-        held += len(dist) == args.steps and max(dist[-window:]) < 5.0
-        finals.append(round(dist[-1], 1))
+            dist[k + 1] = env.distance_cm()
+        held += run_metrics(dist, cfg.control_dt, margin_cm=5.0)["converged"]
+        finals.append(round(float(dist[-1]), 1))
     print(f"servos x{args.factor:g}: {held} / {args.runs} hold 5 cm; finals (cm) {finals}")
 
 
