@@ -4,6 +4,8 @@ not change; resuming across the setting is refused with a reason."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from markers import needs_scene
@@ -103,7 +105,11 @@ def test_tiny_asymmetric_runs_export_the_policy_alone_and_refuse_a_mixed_resume(
 
     shipped = Policy.load(SHIPPED)
     n = shipped.observation_size
-    scratch = run_training(_tiny(tmp_path), run_dir=tmp_path / "scratch")
+    # with the controller term (training/controller_loss.py) on the dict observation, everywhere
+    scratch = run_training(
+        _tiny(tmp_path, controller_loss=1.0, controller_loss_radius_cm=math.inf),
+        run_dir=tmp_path / "scratch",
+    )
     assert scratch.env_steps == 80
     pol = Policy.load(scratch.policy_path)
     assert pol.observation_size == n

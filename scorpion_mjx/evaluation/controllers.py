@@ -66,7 +66,7 @@ class HeadingController:
             },
         }
 
-    def _target_in_heading_frame(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _target_in_heading_frame(self, obs: Any, xp: Any = np) -> tuple[Any, Any]:
         """(forward, left) offset of the waypoint from the base in cm, in the heading frame."""
         s = self.cfg.obs_position_scale_cm
         if self.cfg.observation in ("body_frame", "heading_frame", "heading_frame_cranks"):
@@ -74,25 +74,29 @@ class HeadingController:
         if self.cfg.observation == "paper":
             yaw = obs[..., 4]
         else:  # sincos_yaw
-            yaw = np.arctan2(obs[..., 4], obs[..., 5])
+            yaw = xp.arctan2(obs[..., 4], obs[..., 5])
         tx, ty = -obs[..., 0] * s, -obs[..., 1] * s  # target minus base, world axes
-        c, sn = np.cos(yaw), np.sin(yaw)
+        c, sn = xp.cos(yaw), xp.sin(yaw)
         return c * tx + sn * ty, -sn * tx + c * ty
 
-    def __call__(self, obs: Any) -> np.ndarray:
-        obs = np.asarray(obs, dtype=np.float64)
-        fwd, left = self._target_in_heading_frame(obs)
-        dist = np.hypot(fwd, left)
-        err = np.arctan2(left, fwd)  # heading error, + = waypoint to the left
+    def actions(self, obs: Any, xp: Any = np) -> Any:
+        """The controller's actions for ``obs`` in the array module ``xp`` (NumPy, or
+        ``jax.numpy`` inside a jitted loss: training/controller_loss.py), one code for both."""
+        fwd, left = self._target_in_heading_frame(obs, xp)
+        dist = xp.hypot(fwd, left)
+        err = xp.arctan2(left, fwd)  # heading error, + = waypoint to the left
         # Turning left (counter-clockwise) needs the right side forward and the left side back.
-        turn = np.clip(err / self.turn_threshold_rad, -1.0, 1.0) * self.turn_speed
-        turning = np.abs(err) > self.turn_threshold_rad
-        speed = self.walk_speed * np.clip(dist / self.slow_radius_cm, self.min_walk, 1.0)
-        steer = np.clip(self.steer_gain * err, -1.0, 1.0) * speed
-        m_left = np.where(turning, -turn, speed - steer)
-        m_right = np.where(turning, turn, speed + steer)
+        turn = xp.clip(err / self.turn_threshold_rad, -1.0, 1.0) * self.turn_speed
+        turning = xp.abs(err) > self.turn_threshold_rad
+        speed = self.walk_speed * xp.clip(dist / self.slow_radius_cm, self.min_walk, 1.0)
+        steer = xp.clip(self.steer_gain * err, -1.0, 1.0) * speed
+        m_left = xp.where(turning, -turn, speed - steer)
+        m_right = xp.where(turning, turn, speed + steer)
         stop = dist < self.stop_radius_cm
-        m_left = np.where(stop, 0.0, m_left)
-        m_right = np.where(stop, 0.0, m_right)
-        tail = np.full_like(m_left, self.tail)
-        return np.clip(np.stack([m_left, m_right, tail], axis=-1), -1.0, 1.0)
+        m_left = xp.where(stop, 0.0, m_left)
+        m_right = xp.where(stop, 0.0, m_right)
+        tail = xp.full_like(m_left, self.tail)
+        return xp.clip(xp.stack([m_left, m_right, tail], axis=-1), -1.0, 1.0)
+
+    def __call__(self, obs: Any) -> np.ndarray:
+        return self.actions(np.asarray(obs, dtype=np.float64), np)

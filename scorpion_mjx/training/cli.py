@@ -77,6 +77,10 @@ HELP = {
     "'imitate' = first fit one to the heading controller, ~90 s on 2 CPU cores)",
     "mirror_loss": "weight of the left-right mirror loss on the policy (0 = the paper's PPO; "
     "e.g. 1: the policy learns to answer a mirrored state with the mirrored action)",
+    "controller_loss": "weight of a behaviour-cloning term toward the heading controller near "
+    "the waypoint (0 = the paper's PPO; training/controller_loss.py)",
+    "controller_loss_radius_cm": "the controller term applies where the waypoint is within this "
+    "many cm (default 5; inf = everywhere)",
     "seed": "random seed",
     "max_devices": "use at most this many local devices ('none' = all)",
     "runs_root": "parent directory of run directories",

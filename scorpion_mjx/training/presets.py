@@ -193,6 +193,13 @@ class TrainConfig:
     #: > 0 adds ``coefficient * mean ||f(mirrored s) - mirrored f(s)||^2`` of the policy
     #: network's output, so that the policy uses both motors alike.
     mirror_loss: float = 0.0
+    #: Weight of a behaviour-cloning term toward the heading controller near the waypoint
+    #: (training/controller_loss.py): 0 = the paper's PPO; > 0 adds ``coefficient * mean
+    #: ||tanh(loc(s)) - controller(s)||^2`` over the samples within ``controller_loss_radius_cm``.
+    controller_loss: float = 0.0
+    #: Where the controller term applies: samples whose waypoint is within this many cm
+    #: (5 = the task's inside radius, where the controller stops at 2.5; inf = everywhere).
+    controller_loss_radius_cm: float = 5.0
     # --- bookkeeping ----------------------------------------------------------------------
     seed: int = 0
     #: Use at most this many local devices (None = all; Brax pmaps over them).
@@ -329,6 +336,16 @@ class TrainConfig:
         elif self.mirror_loss > 0 and self.env != "scorpion":
             errs.append(
                 f"mirror_loss needs env=scorpion (the robot's left-right mirror), got {self.env}"
+            )
+        from scorpion_mjx.training.controller_loss import check_options
+
+        try:
+            check_options(self.controller_loss, self.controller_loss_radius_cm)
+        except ValueError as exc:
+            errs.append(str(exc))
+        if self.controller_loss > 0 and self.env != "scorpion":
+            errs.append(
+                f"controller_loss needs env=scorpion (the heading controller), got {self.env}"
             )
         try:  # the run would raise this only after setting up; say it before
             self.task_config()

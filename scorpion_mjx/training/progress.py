@@ -254,6 +254,9 @@ class ProgressLogger:
         mirror = _num(metrics, "training/mirror_loss")  # training/mirror_loss.py, when on
         if mirror is not None:
             row["mirror_loss"] = mirror
+        to_controller = _num(metrics, "training/controller_loss")  # training/controller_loss.py
+        if to_controller is not None:
+            row["controller_loss"] = to_controller
         self._last_t, self._last_step, self._epoch_end = now, int(step), None
         self._print_line(row, first)
         # A resumed run's step-0 eval repeats the checkpoint's: print it, record it once.
@@ -293,6 +296,8 @@ class ProgressLogger:
             parts.append("distance " + ", ".join(dist))
         if row.get("mirror_loss") is not None:
             parts.append(f"mirror loss {row['mirror_loss']:.4f}")
+        if row.get("controller_loss") is not None:
+            parts.append(f"controller loss {row['controller_loss']:.4f}")
         if row["invalid_episodes"]:
             parts.append(f"invalid {row['invalid_episodes']:.2f}/episode")
         if not first:

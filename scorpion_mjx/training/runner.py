@@ -401,7 +401,7 @@ def run_training(
     from brax.training.networks import ACTIVATION
 
     from scorpion_mjx.export import library_versions, policy_from_params
-    from scorpion_mjx.training import brax_compat, compile_cache, mirror_loss
+    from scorpion_mjx.training import brax_compat, compile_cache, controller_loss, mirror_loss
     from scorpion_mjx.training.checkpoints import (
         CHECKPOINTS_SUBDIR,
         CheckpointError,
@@ -578,6 +578,14 @@ def run_training(
             f"mirror loss: {cfg.mirror_loss:g} x mean squared difference of the policy's output "
             "on a state and its left-right mirror (training/mirror_loss.py)"
         )
+    if cfg.controller_loss:
+        r = cfg.controller_loss_radius_cm
+        where = "everywhere" if math.isinf(r) else f"where the waypoint is within {r:g} cm"
+        log(
+            f"controller loss: {cfg.controller_loss:g} x mean squared difference between the "
+            f"policy's deterministic action and the heading controller's, {where} "
+            "(training/controller_loss.py)"
+        )
     restore_params = _fit_restored_normaliser(
         restore_params, obs_size, from_file=not restore_value_fn, source=resume
     )
@@ -752,7 +760,13 @@ def run_training(
         )
         try:
             mirror = mirror_loss.installed(cfg.mirror_loss, task, obs_keys.get("policy_obs_key"))
-            with timer, compile_log, mirror:
+            to_controller = controller_loss.installed(
+                cfg.controller_loss,
+                task,
+                cfg.controller_loss_radius_cm,
+                obs_keys.get("policy_obs_key"),
+            )
+            with timer, compile_log, mirror, to_controller:
                 _, result_params, _ = ppo.train(**train_kwargs)
         except CriterionReached as exc:
             log(f"ending at {last_saved['step']:,} env steps: {exc}")
