@@ -4,7 +4,7 @@
 # to 6 Newton / 6 line-search iterations and loop solimp 0.99-0.995 (from git, commit a24d7b9:
 # 4 / 4, 0.95-0.99), in one process each; then the physics-validity counts (NaN, bad
 # acceleration, loop gap >= 1 mm) under random actions over the randomization range, >= 1e6 env
-# steps each, on MuJoCo Warp and MJX-JAX, and on rough terrain.
+# steps each, on MuJoCo Warp and MJX-JAX, and on rough terrain (the old model's benchmark last).
 # Usage (after call 1): TOTAL=560 bash docs/gpu/physics_fix.sh   (carry .gpuwB)
 source docs/gpu/lib.sh
 # the old model travels in .gpuwB/old/ (the machine has no git history): build_carry.sh puts it there
@@ -14,13 +14,13 @@ step bench-new 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs
 # the validity counts on MuJoCo Warp next: with little time left, these two steps are the figures
 step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 16384 --env-steps 1048576 \
   --out "$R/validity-warp.json" --note "MuJoCo Warp, random actions over the randomization range"
-# OLD=0 skips the before/after benchmark (130 s of device time)
+# MJX-JAX third: the issue asks for its count as for MuJoCo Warp's (2026-12-22 order)
+step validity-mjx 150 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 16384 --env-steps 1048576 \
+  --out "$R/validity-mjx.json" --note "MJX-JAX, random actions over the randomization range"
+step validity-warp-rough 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
+  --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain"
+# the before/after benchmark last: no figure of the issue depends on it; OLD=0 skips it
 [ "${OLD:-1}" = 1 ] && [ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
   --threads all --model /tmp/old/scene.xml --case-timeout 110 --time-budget 120 \
   --note "model of a24d7b9 (4 / 4 solver iterations, loop solimp 0.95-0.99), same machine" --out "$R/bench-old.json"
-step validity-warp-rough 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
-  --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain"
-# MJX-JAX last: the longest step, and the one to lose if time runs short
-step validity-mjx 150 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 16384 --env-steps 1048576 \
-  --out "$R/validity-mjx.json" --note "MJX-JAX, random actions over the randomization range"
 log done; pack
