@@ -347,6 +347,25 @@ Targets for one H100: >= 3M physics steps/s at <= 16,384 envs, >= 150k env steps
 same host's C MuJoCo on all its cores, and the Brax PPO loop >= 100k env steps/s. Every figure
 below is in the tables further down; `scorpion-bench` is `python -m scorpion_mjx.bench`.
 
+### 2026-12-22, one H100: the committed model keeps 3M physics steps/s
+
+mujoco and mujoco-mjx 4.2.0, JAX 0.11.2, warp-lang 1.20.1; 16-core Xeon host (family 6 model
+143); one call (`docs/gpu/physics_fix.sh`, `h100-2026-12-22-*.json`). The model since the
+2026-12-17 solver change (6 Newton / 6 line-search iterations, loops stiff from zero violation)
+beside the one before it (a24d7b9, 4 / 4), each in its own process:
+
+| engine | envs | physics steps/s | env steps/s | vs C MuJoCo, 16 cores | command |
+|---|---|---|---|---|---|
+| MuJoCo Warp env step (the default, 15 substeps per call), committed model | 16,384 | **3.18M** | **212k** | **11.1x** | `scorpion-bench --engines warp,mujoco --num-envs 16384 --threads all` |
+| the same, a24d7b9 model | 16,384 | 3.17M | 211k | 10.9x | the same with `--model` |
+| C MuJoCo `mujoco.rollout`, 16 threads, committed / a24d7b9 model | 16,384 | 286k / 291k | 19k | 1x | the first rows' |
+
+The solver change costs nothing the call can resolve (0.3 %). Against 2026-12-16's 3.52M
+(mujoco 4.1.0, a host CPU of family 6 model 207) both models are 10 % slower: the versions and
+the host changed, the model did not make the difference. The physics-validity counts of the same
+call (0 NaN, 0 bad accelerations, 0 loop gaps >= 1 mm over 1,048,576 randomized env steps on
+MuJoCo Warp and on MJX-JAX) are in [physics validity](physics_validity.md).
+
 ### 2026-12-16, one H100: every target met
 
 mujoco and mujoco-mjx 4.1.0, JAX 0.11.2, warp-lang 1.20.1; 16-core Xeon host (family 6 model
