@@ -25,9 +25,11 @@ export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
 ( while sleep 10; do pack; done ) &
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader >> "$R/chain.log" 2>&1
 python -c 'import jax, mujoco, warp; print("jax", jax.__version__, "mujoco", mujoco.__version__, "warp", warp.__version__)' >> "$R/chain.log" 2>&1
-# step NAME TIMEOUT_S CMD...: run one step (skipped when too little time is left), log, pack.
+# step NAME TIMEOUT_S CMD...: run one step (skipped when too little time is left, or when
+# ONLY, a space-separated list of step names, is set and does not name it), log, pack.
 step() {
   local name=$1 t=$2; shift 2; local l; l=$(left)
+  if [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $name "* ]]; then log "skip $name (not in ONLY)"; return; fi
   if [ "$l" -lt 30 ]; then log "skip $name (${l}s left)"; return; fi
   [ "$t" -gt "$l" ] && t=$l
   log "start $name (timeout ${t}s): $*"

@@ -6,6 +6,8 @@
 # acceleration, loop gap >= 1 mm) under random actions over the randomization range, >= 1e6 env
 # steps each, on MuJoCo Warp and MJX-JAX, and on rough terrain (the old model's benchmark last).
 # Usage (after call 1): TOTAL=560 bash docs/gpu/physics_fix.sh   (carry .gpuwB)
+# The one figure still missing after 2026-12-22 (rough ground on the GPU; its MuJoCo Warp
+# kernels outran a 100 s step compiling): ONLY=validity-warp-rough TOTAL=380 bash docs/gpu/physics_fix.sh
 source docs/gpu/lib.sh
 # the old model travels in .gpuwB/old/ (the machine has no git history): build_carry.sh puts it there
 mkdir -p /tmp/old && cp .gpuwB/old/*.xml /tmp/old/ 2>/dev/null
@@ -17,7 +19,7 @@ step validity-warp 100 python -m scorpion_mjx.bench.validity --engine warp --num
 # MJX-JAX third: the issue asks for its count as for MuJoCo Warp's (2026-12-22 order)
 step validity-mjx 150 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 16384 --env-steps 1048576 \
   --out "$R/validity-mjx.json" --note "MJX-JAX, random actions over the randomization range"
-step validity-warp-rough 100 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
+step validity-warp-rough 300 python -m scorpion_mjx.bench.validity --engine warp --num-envs 4096 --env-steps 1048576 \
   --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain"
 # the before/after benchmark last: no figure of the issue depends on it; OLD=0 skips it
 [ "${OLD:-1}" = 1 ] && [ -s /tmp/old/scene.xml ] && step bench-old 130 python -m scorpion_mjx.bench --engines warp,mujoco --num-envs 16384 \
