@@ -22,6 +22,7 @@ from scorpion_mjx.training.presets import (
     IMITATE,
     PRESETS,
     ROBUST_BUDGET_ENV_STEPS,
+    ROBUST_CONTROLLER_LOSS,
     ROBUST_REWARD_INSIDE_BONUS,
     TrainConfig,
     get_preset,
@@ -36,6 +37,9 @@ def test_robust_preset_is_fast_from_the_imitation_with_the_scenarios_drawn():
         assert getattr(robust, name) == getattr(fast, name), name
     # the paper's reward and a bonus for holding the waypoint
     assert robust.task == {**fast.task, "reward_inside_bonus": ROBUST_REWARD_INSIDE_BONUS}
+    # held to the heading controller near the waypoint (training/controller_loss.py)
+    assert robust.controller_loss == ROBUST_CONTROLLER_LOSS > 0
+    assert robust.controller_loss_radius_cm == 5.0
     assert robust.randomization == "robust_faults" and robust.init_policy == IMITATE
     assert sc.get_randomization("robust_faults").edits_model
     assert robust.num_timesteps == ROBUST_BUDGET_ENV_STEPS
@@ -51,6 +55,7 @@ def test_robust_preset_is_fast_from_the_imitation_with_the_scenarios_drawn():
 def test_robust_cpu_preset_is_robust_on_c_mujoco_with_its_critic():
     robust, rcpu = get_preset("robust"), get_preset("robust_cpu")
     same = ("task", "env_config", "num_envs", "unroll_length", "batch_size", "num_minibatches")
+    same = (*same, "controller_loss", "controller_loss_radius_cm")
     for name in (*same, "num_updates_per_batch", "learning_rate", "randomization", "init_policy"):
         assert getattr(rcpu, name) == getattr(robust, name), name
     assert rcpu.backend == "mujoco" and robust.backend == "mjx"
@@ -69,6 +74,7 @@ def test_robust_cpu_preset_is_robust_on_c_mujoco_with_its_critic():
     rcpu.validate()
     robust_presets = ("robust", "robust_cpu")
     assert all(PRESETS[p].init_policy is None for p in PRESETS if p not in robust_presets)
+    assert all(PRESETS[p].controller_loss == 0 for p in PRESETS if p not in robust_presets)
 
 
 def test_config_round_trip_and_command_line_keep_the_randomization(capsys):

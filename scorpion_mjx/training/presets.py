@@ -60,7 +60,9 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
        drawn world (``EnvConfig.privileged_critic``, an asymmetric actor-critic; the policy
        reads the task's observation alone). The reward adds
        ``ROBUST_REWARD_INSIDE_BONUS`` within 5 cm of the waypoint, so that PPO keeps the
-       imitation's hold.
+       imitation's hold, and the loss a behaviour-cloning term toward the heading controller
+       there (``ROBUST_CONTROLLER_LOSS``), so that the hold is the controller's standing still,
+       not corrections tuned to one engine (since 2026-12-22, 09:00 UTC).
     3. A short budget, ``ROBUST_BUDGET_ENV_STEPS`` (1.97M env steps, 3 intervals): longer
        runs lost the hold again.
     Measured in this layout on C MuJoCo (seed 1, 2026-12-22, start seed 0): the run this
@@ -401,11 +403,20 @@ ROBUST_BUDGET_ENV_STEPS = 3 * CHECKPOINT_ENV_STEPS
 #: PPO without it kept moving there: 15-17 / 25 on the step field and 17-23 / 25 nominal at
 #: 0.66-5.24M env steps (selection seed 1), where with it 22-25 and 23-25 (docs/training.md).
 ROBUST_REWARD_INSIDE_BONUS = 0.02
+#: The robust presets' behaviour-cloning term toward the heading controller within 5 cm of the
+#: waypoint (``controller_loss``, training/controller_loss.py). Without it the policies PPO
+#: made of the imitation held the waypoint in C MuJoCo but lost it in PyBullet (19-23 / 25
+#: nominal over five runs, start seed 0); with 10, training seeds 1 and 2 each reached 24 / 25
+#: there, with every row of the C MuJoCo selection table (nominal, steps, weak motor, lost foot,
+#: noise) at >= 24 / 25; with 1, 22 / 25 (C MuJoCo, 2-core CPU, 2026-12-22, docs/training.md).
+ROBUST_CONTROLLER_LOSS = 10.0
 
 #: The fast preset with the scenarios drawn per episode (module docstring).
 _ROBUST = _PAPER.replace(
     preset="robust",
     task={"observation": "heading_frame", "reward_inside_bonus": ROBUST_REWARD_INSIDE_BONUS},
+    # PPO is held to the heading controller's actions within 5 cm of the waypoint
+    controller_loss=ROBUST_CONTROLLER_LOSS,
     # the critic sees the drawn world (module docstring): measured 0-1 / 25 without it,
     # 25 / 25 nominal from 7.9M env steps with it (this layout on a CPU, 2026-12-18)
     env_config={"privileged_critic": True},
