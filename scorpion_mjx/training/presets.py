@@ -80,7 +80,8 @@ Observations are normalised (Brax's running mean/std, exported with the policy).
     each env on its own C model (``envs.episode_models``): the same layout (8,192 envs,
     163,840 env steps per update), imitation, draws, critic, reward and budget. Measured on the
     2-core CPU (2026-12-22, seed 1): 894 s in all, 68 s of it the imitation; 2,432 env steps/s
-    with evaluations sharing the cores (2,953 in a run alone). The
+    with evaluations sharing the cores (2,953 in a run alone); with the controller term,
+    942-1,405 s (1,529-2,305 env steps/s, PyBullet evaluations sharing the cores). The
     nominal criterion is not checked as it goes (its worker processes would take the cores
     from training). Until 2026-12-22 it trained ``robust_climbable`` from a fresh policy
     for 11.1M env steps (4,731 s; 25 / 25 nominal from 7.86M).
