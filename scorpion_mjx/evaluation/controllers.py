@@ -66,8 +66,10 @@ class HeadingController:
             },
         }
 
-    def _target_in_heading_frame(self, obs: Any, xp: Any = np) -> tuple[Any, Any]:
-        """(forward, left) offset of the waypoint from the base in cm, in the heading frame."""
+    def target_in_heading_frame(self, obs: Any, xp: Any = np) -> tuple[Any, Any]:
+        """(forward, left) offset of the waypoint from the base in cm, in the heading frame, read
+        from the observation as the controller reads it (training/controller_loss.py masks by
+        it too)."""
         s = self.cfg.obs_position_scale_cm
         if self.cfg.observation in ("body_frame", "heading_frame", "heading_frame_cranks"):
             return obs[..., 0] * s, obs[..., 1] * s
@@ -82,7 +84,7 @@ class HeadingController:
     def actions(self, obs: Any, xp: Any = np) -> Any:
         """The controller's actions for ``obs`` in the array module ``xp`` (NumPy, or
         ``jax.numpy`` inside a jitted loss: training/controller_loss.py), one code for both."""
-        fwd, left = self._target_in_heading_frame(obs, xp)
+        fwd, left = self.target_in_heading_frame(obs, xp)
         dist = xp.hypot(fwd, left)
         err = xp.arctan2(left, fwd)  # heading error, + = waypoint to the left
         # Turning left (counter-clockwise) needs the right side forward and the left side back.

@@ -6,7 +6,10 @@ are made of small corrective commands, tuned to C MuJoCo, and PyBullet moves the
 differently under them: 19-23 / 25 over five such policies, each failure a drift over the
 waypoint and a walk away from it once it lies behind (docs/training.md, "Standing still at the
 waypoint"). The controller stops inside 2.5 cm whatever the bearing. This term keeps what the
-imitation had where it matters, and leaves PPO free everywhere else.
+imitation had where it matters, and leaves PPO free everywhere else. Measured (C MuJoCo
+backend, 2-core CPU, 2026-12-22): at 10 within 5 cm, training seeds 1 and 2 each reached 24 / 25
+nominal in PyBullet, at 1, 22 / 25 (docs/training.md, "Behaviour cloning toward the heading
+controller inside the margin").
 
 What: the policy loss gets ``coefficient * sum(mask * ||tanh(loc(s)) - c(s)||^2) / sum(mask)``
 over the batch, where ``loc`` is the policy network's Gaussian mean (its deterministic action
@@ -76,7 +79,7 @@ def controller_penalty(
             f"controller loss: the controller gives {label.shape[-1]} actions, "
             f"the policy {action_size}"
         )
-    fwd, left = controller._target_in_heading_frame(obs, jnp)
+    fwd, left = controller.target_in_heading_frame(obs, jnp)
     mask = (jnp.hypot(fwd, left) < radius_cm).astype(logits.dtype)
     diff = jnp.tanh(logits[..., :action_size]) - label
     per_sample = (diff * diff).sum(axis=-1)
@@ -108,7 +111,7 @@ def _wrapped_loss(original: Any, coefficient: float, controller: Any, radius_cm:
 def installed(
     coefficient: float,
     cfg: task.TaskConfig,
-    radius_cm: float = math.inf,
+    radius_cm: float = 5.0,
     policy_obs_key: str | None = None,
 ) -> Iterator[None]:
     """Within the block, Brax's PPO loss carries the controller term (nothing where
