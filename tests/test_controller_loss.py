@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from ppo_batches import ppo_batch
 
 from scorpion_mjx import task
 from scorpion_mjx.evaluation.controllers import HeadingController
@@ -106,39 +107,12 @@ def test_the_penalty_is_zero_for_the_controller_and_counts_only_samples_inside()
         controller_loss.controller_penalty(far_off, None, zero, {"x": obs}, ctrl, 5.0, "state")
 
 
-def _brax_batch(obs: np.ndarray, action_size: int, t: int = 4):
-    """A Transition batch [n, t] as Brax's PPO loss reads it, observations from ``obs``."""
-    import jax
-    import jax.numpy as jnp
-    from brax.training import types
-
-    n = obs.shape[0] // t
-    o = jnp.asarray(obs[: n * t]).reshape(n, t, -1)
-    keys = jax.random.split(jax.random.PRNGKey(7), 2)
-    raw = jax.random.normal(keys[0], (n, t, action_size))
-    extras = {
-        "state_extras": {"truncation": jnp.zeros((n, t))},
-        "policy_extras": {
-            "raw_action": raw,
-            "log_prob": jnp.zeros((n, t)),
-            "distribution_params": jnp.zeros((n, t, 2 * action_size)),
-        },
-    }
-    return types.Transition(
-        observation=o,
-        action=jnp.tanh(raw),
-        reward=jax.random.normal(keys[1], (n, t)),
-        discount=jnp.ones((n, t)),
-        next_observation=o,
-        extras=extras,
-    )
-
-
 def test_installed_loss_adds_the_penalty_its_gradient_lowers_it_and_is_put_back():
     """On Brax's real PPO networks and loss: within ``installed`` the loss is the original plus
     coefficient x penalty (and the metrics report it); gradient steps lower the penalty; it nests
     with the mirror loss; the original is restored after the block, also after an exception."""
     import jax
+    import jax.numpy as jnp
     from brax.training.acme import running_statistics, specs
     from brax.training.agents.ppo import losses as ppo_losses
     from brax.training.agents.ppo import networks as ppo_networks
@@ -153,7 +127,7 @@ def test_installed_loss_adds_the_penalty_its_gradient_lowers_it_and_is_put_back(
         value=net.value_network.init(jax.random.PRNGKey(1)),
     )
     obs = _obs(256, seed=1, reach_cm=4.0)  # the term on those within 2.5 cm: labels 0
-    data = _brax_batch(obs, 3)
+    data = ppo_batch(3, jnp.asarray(obs).reshape(64, 4, size))
     original = ppo_losses.compute_ppo_loss
     base, _ = original(params, normalizer, data, jax.random.PRNGKey(2), net)
     ctrl = HeadingController(CFG)

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 from markers import needs_scene
+from ppo_batches import ppo_batch
 
 from scorpion_mjx import task
 from scorpion_mjx.training import mirror_loss
@@ -131,32 +132,6 @@ def test_the_penalty_is_zero_for_a_symmetric_network_and_positive_otherwise():
         mirror_loss.mirror_observation_tree({"other": obs}, cfg, "state")
 
 
-def _brax_batch(obs_size: int, action_size: int, n: int = 8, t: int = 5):
-    """A Transition batch [n, t] as Brax's PPO loss reads it (random but well-formed)."""
-    import jax
-    import jax.numpy as jnp
-    from brax.training import types
-
-    keys = jax.random.split(jax.random.PRNGKey(7), 4)
-    raw = jax.random.normal(keys[0], (n, t, action_size))
-    extras = {
-        "state_extras": {"truncation": jnp.zeros((n, t))},
-        "policy_extras": {
-            "raw_action": raw,
-            "log_prob": jnp.zeros((n, t)),
-            "distribution_params": jnp.zeros((n, t, 2 * action_size)),
-        },
-    }
-    return types.Transition(
-        observation=jax.random.normal(keys[1], (n, t, obs_size)),
-        action=jnp.tanh(raw),
-        reward=jax.random.normal(keys[2], (n, t)),
-        discount=jnp.ones((n, t)),
-        next_observation=jax.random.normal(keys[3], (n, t, obs_size)),
-        extras=extras,
-    )
-
-
 def test_installed_loss_adds_the_penalty_its_gradient_lowers_it_and_is_put_back():
     """On Brax's real PPO networks and loss: within ``installed`` the loss is the original plus
     coefficient x penalty (reported as a metric); gradient steps on it lower the penalty; the
@@ -173,7 +148,8 @@ def test_installed_loss_adds_the_penalty_its_gradient_lowers_it_and_is_put_back(
         policy=net.policy_network.init(jax.random.PRNGKey(0)),
         value=net.value_network.init(jax.random.PRNGKey(1)),
     )
-    data = _brax_batch(4, 3)
+    obs = jax.random.normal(jax.random.PRNGKey(8), (8, 5, 4))
+    data = ppo_batch(3, obs)
     original = ppo_losses.compute_ppo_loss
     base, _ = original(params, normalizer, data, jax.random.PRNGKey(2), net)
 

@@ -18,10 +18,8 @@ before the tanh), ``c`` the heading controller's action on the same observation
 evaluation runs) and ``mask`` 1 where the waypoint is within ``radius_cm`` of the base (read
 from the observation, as the controller reads it). A batch with no sample inside adds 0.
 
-Brax 0.14's ``ppo.train`` builds its loss from ``brax.training.agents.ppo.losses
-.compute_ppo_loss`` when it is called; ``installed`` swaps in the wrapped loss for the length
-of one ``ppo.train`` call and puts the original back (as training/mirror_loss.py does; the two
-nest).
+``installed`` swaps the wrapped loss into Brax's PPO for the length of one ``ppo.train`` call
+and puts the original back (training/loss_terms.py; it nests with the mirror loss).
 """
 
 from __future__ import annotations
@@ -33,6 +31,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from scorpion_mjx import task
+from scorpion_mjx.training.loss_terms import policy_observation, ppo_loss_wrapped
 
 #: The metric the wrapped loss adds to Brax's training metrics (logged as training/<name>).
 METRIC = "controller_loss"
@@ -48,16 +47,6 @@ def check_options(coefficient: float, radius_cm: float) -> None:
         raise ValueError(f"controller_loss_radius_cm={radius_cm!r} must be > 0 (inf = everywhere)")
 
 
-def _policy_obs(obs: Any, policy_obs_key: str | None) -> Any:
-    if isinstance(obs, dict):
-        if policy_obs_key is None or policy_obs_key not in obs:
-            raise ValueError(
-                f"controller loss: dict observation without the policy key {policy_obs_key!r}"
-            )
-        return obs[policy_obs_key]
-    return obs
-
-
 def controller_penalty(
     policy_apply: Any,
     normalizer_params: Any,
@@ -70,7 +59,7 @@ def controller_penalty(
     """(penalty, share of samples inside ``radius_cm``) as the module describes."""
     import jax.numpy as jnp
 
-    obs = _policy_obs(observation, policy_obs_key)
+    obs = policy_observation(observation, policy_obs_key, "controller loss")
     logits = policy_apply(normalizer_params, policy_params, observation)
     action_size = logits.shape[-1] // 2
     label = controller.actions(obs, jnp)
@@ -120,16 +109,10 @@ def installed(
     if coefficient == 0:
         yield
         return
-    from brax.training.agents.ppo import losses as ppo_losses
-
     from scorpion_mjx.evaluation.controllers import HeadingController
 
     controller = HeadingController(cfg)
-    original = ppo_losses.compute_ppo_loss
-    ppo_losses.compute_ppo_loss = _wrapped_loss(
-        original, coefficient, controller, radius_cm, policy_obs_key
-    )
-    try:
+    with ppo_loss_wrapped(
+        lambda original: _wrapped_loss(original, coefficient, controller, radius_cm, policy_obs_key)
+    ):
         yield
-    finally:
-        ppo_losses.compute_ppo_loss = original

@@ -12,9 +12,8 @@ observation mirror and ``M_a`` the action mirror (the motors trade places). The 
 shape and its file format: the symmetry is learned, not built in, and ``mirror_asymmetry``
 measures how far a trained policy is from it.
 
-Brax 0.14's ``ppo.train`` builds its loss from ``brax.training.agents.ppo.losses
-.compute_ppo_loss`` when it is called; ``installed`` swaps in the wrapped loss for the length
-of one ``ppo.train`` call and puts the original back.
+``installed`` swaps the wrapped loss into Brax's PPO for the length of one ``ppo.train`` call
+and puts the original back (training/loss_terms.py).
 """
 
 from __future__ import annotations
@@ -28,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from scorpion_mjx import task
+from scorpion_mjx.training.loss_terms import policy_observation, ppo_loss_wrapped
 
 #: The metric the wrapped loss adds to Brax's training metrics (logged as training/<name>).
 METRIC = "mirror_loss"
@@ -46,13 +46,10 @@ def mirror_observation_tree(obs: Any, cfg: task.TaskConfig, policy_obs_key: str 
     (an asymmetric actor-critic) keeps its other entries, which the policy does not read."""
     import jax.numpy as jnp
 
-    if isinstance(obs, dict):
-        if policy_obs_key is None or policy_obs_key not in obs:
-            raise ValueError(
-                f"mirror loss: dict observation without the policy key {policy_obs_key!r}"
-            )
-        return {**obs, policy_obs_key: task.mirror_observation(obs[policy_obs_key], cfg, jnp)}
-    return task.mirror_observation(obs, cfg, jnp)
+    mirrored = task.mirror_observation(
+        policy_observation(obs, policy_obs_key, "mirror loss"), cfg, jnp
+    )
+    return {**obs, policy_obs_key: mirrored} if isinstance(obs, dict) else mirrored
 
 
 def mirror_penalty(
@@ -102,14 +99,10 @@ def installed(
     if coefficient == 0:
         yield
         return
-    from brax.training.agents.ppo import losses as ppo_losses
-
-    original = ppo_losses.compute_ppo_loss
-    ppo_losses.compute_ppo_loss = _wrapped_loss(original, coefficient, cfg, policy_obs_key)
-    try:
+    with ppo_loss_wrapped(
+        lambda original: _wrapped_loss(original, coefficient, cfg, policy_obs_key)
+    ):
         yield
-    finally:
-        ppo_losses.compute_ppo_loss = original
 
 
 def mirror_asymmetry(policy: Any, observations: np.ndarray, cfg: task.TaskConfig) -> float:
