@@ -6,6 +6,7 @@
 #                  one seed (4) would not have rejected either weak pick of 2026-12-17 (docs/results.md)
 #   WORKERS=12     criterion-check worker processes (the host has 16 cores)
 #   WALL=140       --max-wall-s of each run
+#   WARM=1         then the first seed again on the caches its cold run filled (0 = skip)
 # Usage (after call 1, carry .gpuwB): SEEDS="0 1" TOTAL=560 bash docs/gpu/fast_levers.sh
 source docs/gpu/lib.sh
 SEEDS=${SEEDS:-0 1 2}
@@ -19,4 +20,11 @@ for s in $SEEDS; do
     --runs-root "$R/runs" --name "fast-s$s" --max-wall-s "$WALL" \
     --criterion-confirm-seeds "$CONFIRM" --criterion-workers "$WORKERS"
 done
+if [ "${WARM:-1}" = 1 ]; then
+  s=${SEEDS%% *}
+  warm "lever-s$s"
+  SCORPION_MJX_XLA_AUTOTUNE=$AUTOTUNE step "fast-s$s-warm" 80 python train.py --seed "$s" \
+    --runs-root "$R/runs" --name "fast-s$s-warm" --max-wall-s 75 \
+    --criterion-confirm-seeds "$CONFIRM" --criterion-workers "$WORKERS"
+fi
 log done; pack
