@@ -214,6 +214,48 @@ def test_a_failing_criterion_check_is_reported_and_stops_checking(tmp_path):
     assert any("training goes on without it" in line for line in lines)
 
 
+def test_a_check_cut_short_by_the_runs_end_is_no_failure(monkeypatch, tmp_path):
+    """The run closes the watcher at the criterion while a confirm seed is still running: the
+    pool, shut down, refuses that check's next submission. Seen on one H100 (2026-12-22) as a
+    traceback and a recorded error after a run had met the criterion."""
+    import threading
+
+    from scorpion_mjx.evaluation import protocols
+    from scorpion_mjx.task import TaskConfig
+    from scorpion_mjx.training.criterion import CriterionSpec, CriterionWatcher, load_results
+
+    calls, confirming = [], threading.Event()
+    holder = {}
+
+    def random_starts(engine, model_path, task_config, policy, *, runs, seed, **kw):
+        calls.append(seed)
+        if seed == 7:  # the confirm seed: wait for close(), then fail as the shut pool does
+            confirming.set()
+            while not holder["watcher"]._closing:
+                time.sleep(0.01)
+            raise RuntimeError("cannot schedule new futures after shutdown")
+        return {"converged": 2, "runs": runs, "mean_final_error_cm": 1.0,
+                "invalid_physics_runs": 0}, None  # fmt: skip
+
+    monkeypatch.setattr(protocols, "random_starts", random_starts)
+    cfg = TaskConfig(observation="heading_frame")
+    lines = []
+    spec = CriterionSpec(criterion=2, runs=2, steps=10, seed=5, confirm_seeds=(7,))
+    watcher = CriterionWatcher(
+        tmp_path, cfg, lambda params, step: _SavableController(cfg), spec=spec, workers=1,
+        log=lines.append,
+    )  # fmt: skip
+    holder["watcher"] = watcher
+    watcher.offer(100, None, process_s=1.0)
+    assert confirming.wait(timeout=60)
+    watcher.close()
+    assert calls == [5, 7]
+    assert watcher.error is None and watcher.hit is None
+    assert any("check cut short by the run's end" in line for line in lines)
+    assert not any("Traceback" in line for line in lines)
+    assert load_results(tmp_path) is None or load_results(tmp_path)["error"] is None
+
+
 def test_criterion_spec_rejects_bad_values():
     from scorpion_mjx.training.criterion import CriterionSpec
 

@@ -207,6 +207,11 @@ class CriterionWatcher:
             try:
                 self._check(step, params, process_s)
             except Exception:  # noqa: BLE001 - a broken check must not take the run down
+                if self._closing:
+                    # close() shut the pool under a running check (the run ended, e.g. at
+                    # the criterion): its next submission fails; that is no broken check
+                    self._log(f"[criterion] step {step:,}: check cut short by the run's end")
+                    return
                 self.error = traceback.format_exc()
                 self._log("criterion check failed; training goes on without it:\n" + self.error)
             finally:
