@@ -83,7 +83,8 @@ def test_friction_is_the_combined_coefficient():
     env = bullet_env(scenarios.Friction(mu=0.3))
     try:
         p, sim = env.sim.p, env.sim
-        assert p.getDynamicsInfo(env._floor_body, -1, physicsClientId=sim.client)[1] == 1.0
+        for ground in env._ground_bodies:
+            assert p.getDynamicsInfo(ground, -1, physicsClientId=sim.client)[1] == 1.0
         for name in ("base", "left_leg0", "right_leg3", "stinger"):
             li = sim.link_index[name]
             mu = p.getDynamicsInfo(sim.robot, li, physicsClientId=sim.client)[1]
@@ -123,8 +124,9 @@ def test_lost_foot_stops_touching_the_floor():
         touched = {}
         for _ in range(10):
             env.step([1.0, 1.0, 0.0])
-            for c in p.getContactPoints(sim.robot, env._floor_body, physicsClientId=sim.client):
-                touched[c[3]] = True
+            for ground in env._ground_bodies:
+                for c in p.getContactPoints(sim.robot, ground, physicsClientId=sim.client):
+                    touched[c[3]] = True
         assert sim.link_index["left_leg1"] not in touched
         assert sim.link_index["left_leg0"] in touched and sim.link_index["right_leg1"] in touched
     finally:
@@ -166,8 +168,17 @@ def test_terrain_has_the_same_heights(kind):
             top = np.array([x, y, 0.5])
             dist = mujoco.mj_ray(m, d, top, np.array([0, 0, -1.0]), geomgroup, 1, -1, gid)
             hit = p.rayTest([x, y, 0.5], [x, y, -0.5], physicsClientId=cid)[0]
-            assert hit[0] == env._floor_body
+            assert hit[0] == env._ground_bodies[-1]  # the heightfield
             assert hit[3][2] == pytest.approx(0.5 - dist, abs=1e-5), (x, y)
+        # past the patch's edge (+-1.5 m) both have the floor plane, under the terrain
+        for x, y in ((1.8, 0.2), (-0.3, -2.0)):
+            gid = np.zeros(1, np.int32)
+            dist = mujoco.mj_ray(m, d, np.array([x, y, 0.5]), np.array([0, 0, -1.0]), geomgroup,
+                                 1, -1, gid)  # fmt: skip
+            hit = p.rayTest([x, y, 0.5], [x, y, -0.5], physicsClientId=cid)[0]
+            assert gid[0] == env.robot.floor_geom and hit[0] == env._ground_bodies[0]
+            assert hit[3][2] == pytest.approx(0.5 - dist, abs=1e-5)
+            assert hit[3][2] < -0.015
     finally:
         env.close()
 

@@ -200,21 +200,46 @@ def test_leg_tolerance_moves_loop_sites_by_at_most_the_tolerance(nominal, robot)
     assert not np.array_equal(other.site_pos, m.site_pos)
 
 
-def test_terrain_variant_replaces_the_floor_by_a_carved_heightfield(robot):
+def test_terrain_variant_carves_a_heightfield_over_the_lowered_floor(robot):
     m = _model(sc.Rough(height_cm=2.0, seed=1))
     r = sc.RobotIndex.of(m)
-    assert r.terrain_geom is not None and r.floor_geoms == (r.terrain_geom,)
-    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor") < 0
+    assert r.terrain_geom is not None and r.floor_geom is not None
+    assert set(r.floor_geoms) == {r.terrain_geom, r.floor_geom}
+    assert m.geom_type[r.floor_geom] == mujoco.mjtGeom.mjGEOM_PLANE
+    below = sc.terrain.FLOOR_BELOW_TERRAIN_M
+    assert m.geom_pos[r.floor_geom, 2] == pytest.approx(-0.02 - below)
     h = sc.terrain.hfield_heights(m)
     assert h.min() == pytest.approx(0.0) and h.max() == pytest.approx(1.0)
     assert m.geom_pos[r.terrain_geom, 2] == pytest.approx(-0.02)
     assert m.hfield_size[0, 2] == pytest.approx(0.02)
+    # a height drawn below the one compiled: the floor goes down with the terrain's bottom
+    drawn = sc.Rough(height_cm=1.0, build_height_cm=3.0)
+    m = _model(drawn)
+    r = sc.RobotIndex.of(m)
+    assert m.geom_pos[r.terrain_geom, 2] == pytest.approx(-0.01)
+    assert m.geom_pos[r.floor_geom, 2] == pytest.approx(-0.01 - below)
     env = ReplayEnv(scenario=sc.StepField(height_cm=1.0))
     env.reset(start_xy_cm=(20.0, 20.0), yaw=0.0)
     for _ in range(10):
         _, _, done, _ = env.step([1.0, 1.0, 0.0])
         assert not done
     assert env.base_pos_m[2] < env.home_qpos[2]  # it stands in the carved ground
+
+
+def test_off_the_terrain_patch_the_robot_stands_on_the_floor():
+    """The heightfield covers +-1.5 m; past its edge the floor plane carries the robot. Before
+    2026-12-22 the world ended there: a robot sliding off a slope fell 19-32 m in 5 s."""
+    m = _model(sc.Rough(height_cm=2.0, seed=1))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    d.qpos[0] = 1.8  # 30 cm past the patch's edge
+    mujoco.mj_forward(m, d)
+    z0 = float(d.qpos[2])
+    for _ in range(150):  # 1 s
+        mujoco.mj_step(m, d)
+    assert np.isfinite(d.qpos).all()
+    floor_z = -0.02 - sc.terrain.FLOOR_BELOW_TERRAIN_M
+    assert z0 + floor_z - 0.01 < d.qpos[2] < z0 + 0.005  # dropped onto the floor, no further
 
 
 # ----------------------------------------------------------------- control and sensing

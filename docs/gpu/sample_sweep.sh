@@ -2,6 +2,7 @@
 # Device call: PPO layouts for sample efficiency, three training seeds each, all side by side on
 # the one GPU (wall times shared: only env steps to the criterion count; the fast preset's own
 # wall time comes from fast_default.sh, run alone). Each run stops at the criterion.
+# WORKERS (default 2): criterion-check processes per run (six runs share the host's 16 cores).
 # Usage: TOTAL=570 SETTINGS="u10 e8" bash docs/gpu/sample_sweep.sh   (carry .gpuwB)
 source docs/gpu/lib.sh
 declare -A ARGS=(
@@ -14,7 +15,7 @@ l=$(left); W=$(( l - 20 ))
 for k in ${SETTINGS:-u10 n4k}; do
   for s in 0 1 2; do
     timeout "$l" python train.py --seed "$s" --runs-root "$R/runs" --name "sweep-$k-s$s" ${ARGS[$k]} \
-      --criterion-workers 1 --no-evaluate --max-wall-s "$W" > "$R/sweep-$k-s$s.log" 2>&1 &
+      --criterion-workers "${WORKERS:-2}" --no-evaluate --max-wall-s "$W" > "$R/sweep-$k-s$s.log" 2>&1 &
   done
 done
 while [ "$(jobs -r | wc -l)" -gt 0 ]; do sleep 20; pack; done

@@ -271,7 +271,8 @@ class BulletReplayEnv(ReplayEnv):
                 solver=self.settings.solver_kwargs(),
             )
         self.payload_kg = payload[0]
-        self._floor_body = self.sim.plane
+        # the ground: the plane, and a terrain variant's heightfield over it
+        self._ground_bodies = [self.sim.plane]
         if self.robot.terrain_geom is not None:
             self._use_terrain()
         self._set_contacts()
@@ -316,16 +317,16 @@ class BulletReplayEnv(ReplayEnv):
         """Friction per link as MuJoCo combines it, and feet that lost their contact."""
         p, cid, m = self.sim.p, self.sim.client, self.model
         floor_mu = max(float(m.geom_friction[g, 0]) for g in self.robot.floor_geoms)
-        p.changeDynamics(self._floor_body, -1, lateralFriction=1.0, physicsClientId=cid)
+        for ground in self._ground_bodies:
+            p.changeDynamics(ground, -1, lateralFriction=1.0, physicsClientId=cid)
         self.lost_links = []
         for g in self.robot.robot_geoms:
             li = self._link_of_geom(g)
             mu = max(float(m.geom_friction[g, 0]), floor_mu)
             p.changeDynamics(self.sim.robot, li, lateralFriction=mu, physicsClientId=cid)
             if float(m.geom_margin[g]) <= LOST_FOOT_MARGIN / 2:
-                p.setCollisionFilterPair(
-                    self.sim.robot, self._floor_body, li, -1, 0, physicsClientId=cid
-                )
+                for ground in self._ground_bodies:
+                    p.setCollisionFilterPair(self.sim.robot, ground, li, -1, 0, physicsClientId=cid)
                 self.lost_links.append(li)
             elif float(m.geom_margin[g]) < 0:
                 raise BulletScenarioError(
@@ -334,7 +335,8 @@ class BulletReplayEnv(ReplayEnv):
                 )
 
     def _use_terrain(self) -> None:
-        """Replace the plane by a heightfield of the model's terrain."""
+        """Add a heightfield of the model's terrain and move the plane to the model's floor
+        (under the heightfield: ``scenarios.terrain``)."""
         p, cid, m = self.sim.p, self.sim.client, self.model
         g = self.robot.terrain_geom
         h = int(m.geom_dataid[g])
@@ -364,14 +366,21 @@ class BulletReplayEnv(ReplayEnv):
         gx, gy, gz = (float(v) for v in m.geom_pos[g])
         z = gz + sz * 0.5 * (data.min() + data.max())
         quarter = math.sqrt(0.5)
-        p.removeBody(self.sim.plane, physicsClientId=cid)
-        self._floor_body = self.sim.plane = p.createMultiBody(
+        terrain = p.createMultiBody(
             0,
             shape,
             basePosition=[gx, gy, z],
             baseOrientation=[0.0, 0.0, quarter, quarter],
             physicsClientId=cid,
         )
+        floor = self.robot.floor_geom
+        if floor is None or int(m.geom_type[floor]) != int(mujoco.mjtGeom.mjGEOM_PLANE):
+            raise BulletScenarioError("terrain: the model has no floor plane under its terrain")
+        p.resetBasePositionAndOrientation(
+            self.sim.plane, [float(v) for v in m.geom_pos[floor]], [0.0, 0.0, 0.0, 1.0],
+            physicsClientId=cid,
+        )  # fmt: skip
+        self._ground_bodies.append(terrain)
 
     # --------------------------------------------------------------------- state
     def _mirror_state(self) -> None:

@@ -29,6 +29,8 @@ MOTORS: dict[str, str] = {"left": "motor_left", "right": "motor_right"}
 TAIL_ACTUATOR = "tail"
 #: The heightfield geom of a terrain variant (``scenarios.terrain``).
 TERRAIN_GEOM = "terrain"
+#: The scene's floor plane (the converter names it so).
+FLOOR_GEOM = "floor"
 #: Foot collision geoms are named "<side>_leg<i>_collision".
 _FOOT = re.compile(r"^(left|right)_leg(\d+)_collision$")
 
@@ -202,6 +204,8 @@ class RobotIndex:
     tail_actuator: int
     loop_sites: tuple[int, ...]
     terrain_geom: int | None
+    #: The floor plane (``"floor"``); in a terrain variant it lies under the heightfield.
+    floor_geom: int | None
     #: The model's friction cone is pyramidal (``Friction`` then rescales ``opt.impratio``).
     pyramidal: bool
     nbody: int
@@ -250,6 +254,7 @@ class RobotIndex:
             tail_actuator=need(mujoco.mjtObj.mjOBJ_ACTUATOR, TAIL_ACTUATOR, "actuator"),
             loop_sites=tuple(sites),
             terrain_geom=_optional_id(m, mujoco.mjtObj.mjOBJ_GEOM, TERRAIN_GEOM),
+            floor_geom=_optional_id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR_GEOM),
             pyramidal=int(m.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL),
             nbody=int(m.nbody),
             ngeom=int(m.ngeom),

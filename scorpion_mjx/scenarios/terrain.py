@@ -1,14 +1,22 @@
 """Uneven ground as a heightfield: rough terrain and a step field.
 
 Geometry that changes which surfaces exist cannot be a batched field of a compiled model, so
-terrain is a model variant: the scene with its floor plane replaced by a heightfield geom
-(``terrain``) of the same contact settings, compiled once (:func:`terrain_model`). A
+terrain is a model variant: the scene with a heightfield geom (``terrain``) of its floor's
+contact settings over its floor plane, compiled once (:func:`terrain_model`). A
 heightfield, not a field of box geoms, because it is one geom: MJX and MuJoCo Warp collide
 each foot with the few cells under it, where boxes would add a geom pair per foot and box.
 
 The ground is carved below the nominal floor: its highest points are at z = 0, the rest down
 to -``height``. The robot's start pose (made for the flat floor) thus never starts inside the
-ground; it drops at most the terrain's height at the start. The heights in the heightfield
+ground; it drops at most the terrain's height at the start.
+
+The heightfield is a patch (+-1.5 m, the arena and half a metre beyond); the floor plane
+stays under it, ``FLOOR_BELOW_TERRAIN_M`` below its lowest point, so the world has no edge.
+Without it, a robot that left the patch fell into the void: under random actions on a
+low-friction slope, 4 of 300 five-second episodes slid off and fell 19-32 m (C MuJoCo,
+2026-12-22), and on one H100 MuJoCo Warp met the patch's side from below on the way down
+(81 heightfield overflows, 13 env steps with a loop gap of 1-4.8 mm in 1,048,576;
+docs/physics_validity.md). The heights in the heightfield
 are normalised to [0, 1]; the depth scale is a model field per env in both engines
 (``hfield_data`` scaled and the geom lowered), so :class:`Rough` and :class:`StepField` can
 randomize their height below the height the variant was compiled with.
@@ -25,10 +33,13 @@ import mujoco
 import numpy as np
 
 from scorpion_mjx.scenarios.base import Scenario, ScenarioError, check_choice, check_range
-from scorpion_mjx.scenarios.fields import TERRAIN_GEOM, Fields, RobotIndex
+from scorpion_mjx.scenarios.fields import FLOOR_GEOM, TERRAIN_GEOM, Fields, RobotIndex
 
 TERRAIN_HFIELD = "terrain"
-FLOOR_GEOM = "floor"
+#: How far (m) the floor plane lies below the heightfield's lowest point: deep enough that a
+#: foot pressed into the lowest cell never touches both (a duplicate, stiffer contact), small
+#: against the terrain's heights.
+FLOOR_BELOW_TERRAIN_M = 0.002
 TERRAIN_KINDS: tuple[str, ...] = ("rough", "steps")
 
 
@@ -87,10 +98,15 @@ class TerrainSpec:
         return h / top if top > 0 else np.ones_like(h)
 
     def add_to(self, spec: mujoco.MjSpec) -> None:
-        """Replace the scene's floor plane by the heightfield (same contact settings)."""
+        """Add the heightfield (the floor's contact settings) and lower the floor plane to
+        ``FLOOR_BELOW_TERRAIN_M`` under its lowest point (module docstring)."""
         floor = spec.geom(FLOOR_GEOM)
         if floor is None:
-            raise ScenarioError(f"terrain: the scene has no geom named {FLOOR_GEOM!r} to replace")
+            raise ScenarioError(f"terrain: the scene has no geom named {FLOOR_GEOM!r}")
+        if floor.type != mujoco.mjtGeom.mjGEOM_PLANE or np.any(np.asarray(floor.pos) != 0.0):
+            raise ScenarioError(
+                f"terrain: the scene's {FLOOR_GEOM!r} should be a plane at the origin"
+            )
         hfield = spec.add_hfield()
         hfield.name = TERRAIN_HFIELD
         hfield.nrow = self.n
@@ -105,7 +121,7 @@ class TerrainSpec:
         for attr in ("friction", "contype", "conaffinity", "condim", "solref", "solimp"):
             setattr(geom, attr, getattr(floor, attr))
         geom.material = floor.material
-        spec.delete(floor)
+        floor.pos = [0.0, 0.0, floor_z(self.height_m)]
 
 
 def without_textures(spec: mujoco.MjSpec) -> mujoco.MjSpec:
@@ -124,8 +140,8 @@ def without_textures(spec: mujoco.MjSpec) -> mujoco.MjSpec:
 def terrain_model(
     model_path: str | os.PathLike, terrain: TerrainSpec | None, textures: bool = True
 ) -> mujoco.MjModel:
-    """The scene at ``model_path`` with its floor replaced by ``terrain`` (None: the scene's
-    own floor), compiled; ``textures=False`` leaves out the render-only textures
+    """The scene at ``model_path`` with ``terrain`` over its floor (None: the scene's own
+    floor), compiled; ``textures=False`` leaves out the render-only textures
     (:func:`without_textures`)."""
     path = Path(model_path)
     spec = mujoco.MjSpec.from_file(str(path))
@@ -134,6 +150,11 @@ def terrain_model(
     if not textures:
         without_textures(spec)
     return spec.compile()
+
+
+def floor_z(height_m: Any) -> Any:
+    """Height (m) of the floor plane under a terrain ``height_m`` deep (module docstring)."""
+    return -height_m - FLOOR_BELOW_TERRAIN_M
 
 
 class _TerrainScenario(Scenario):
@@ -169,8 +190,11 @@ class _TerrainScenario(Scenario):
         if robot.terrain_geom is None:
             raise ScenarioError(f"{self.name}: the model has no terrain geom {TERRAIN_GEOM!r}")
         scale = xp.asarray(self.height_cm, dtype=float) / float(self.build_height_cm)
+        height_m = scale * self.build_height_cm / 100.0
         fields.set("hfield_data", fields.get("hfield_data") * scale)
-        fields.at_set("geom_pos", (robot.terrain_geom, 2), -scale * self.build_height_cm / 100.0)
+        fields.at_set("geom_pos", (robot.terrain_geom, 2), -height_m)
+        if robot.floor_geom is not None:
+            fields.at_set("geom_pos", (robot.floor_geom, 2), floor_z(height_m))
 
 
 @dataclasses.dataclass(frozen=True)
