@@ -186,3 +186,42 @@ def test_the_sweep_reuses_training_s_own_criterion_checks(run_dir):
     (checks / "criterion.json").write_text(json.dumps(record))
     again = sweep_run(run_dir, criterion=3, fresh=True, **SMALL)
     assert all(e["select"]["mean_final_error_cm"] != 123.456 for e in again["checkpoints"])
+
+
+def test_the_sweep_honours_the_run_s_confirm_seeds(run_dir):
+    """A run that stopped only where its confirm seeds passed too (``--criterion-confirm-seeds``):
+    the sweep picks that checkpoint, not an earlier one that passed the selection seed alone."""
+    from scorpion_mjx.evaluation.selection import sweep_protocol
+    from scorpion_mjx.export import export_checkpoint
+
+    checks = run_dir / "criterion"
+    checks.mkdir()
+    passed = {"runs": 2, "converged": 2, "mean_final_error_cm": 1.0, "seed": 1}
+    record = {
+        "protocol": sweep_protocol(2, 30, 1, None),
+        "spec": {"confirm_seeds": [7]},
+        "checks": [],
+    }
+    for step, on_7 in ((1000, 0), (2000, 2)):
+        export_checkpoint(run_dir / "checkpoints" / f"{step:012d}", checks / f"p{step}.npz")
+        record["checks"].append({
+            "step": step, "policy": str(checks / f"p{step}.npz"), "select": passed,
+            "confirm": [{"seed": 7, "converged": on_7, "runs": 2}],
+        })  # fmt: skip
+    (checks / "criterion.json").write_text(json.dumps(record))
+    res = sweep_run(run_dir, criterion=2, **SMALL)
+    assert res["confirm_seeds"] == [7] and res["pick"]["step"] == 2000
+    assert res["env_steps_to_criterion"] == 2000 and res["time_to_criterion_s"] == 20.0
+    by_step = {e["step"]: e for e in res["checkpoints"]}
+    assert by_step[1000]["met"] is False and by_step[2000]["met"] is True
+    # without confirm seeds the first checkpoint counts
+    assert sweep_run(run_dir, criterion=2, confirm_seeds=(), **SMALL)["pick"]["step"] == 1000
+    # a confirm seed with no recorded result is evaluated here (2 starts of 3 s: none converge)
+    res = sweep_run(run_dir, criterion=2, confirm_seeds=(7, 8), **SMALL)
+    assert not res["criterion_met"]
+    assert [c["seed"] for c in {e["step"]: e for e in res["checkpoints"]}[2000]["confirm"]] == [
+        7,
+        8,
+    ]
+    with pytest.raises(ValueError, match="confirm seeds"):
+        sweep_run(run_dir, criterion=2, confirm_seeds=(2,), **SMALL)  # a report seed

@@ -97,7 +97,25 @@ def _criterion_check_entries(
             dst.write_bytes(src.read_bytes())
         entries[step] = {"step": step, "checkpoint": None, "select": c["select"],
                          "from_criterion_check": True}  # fmt: skip
+        if c.get("confirm"):
+            entries[step]["confirm"] = [
+                {"seed": int(x["seed"]), "converged": int(x["converged"]), "runs": int(x["runs"])}
+                for x in c["confirm"]
+            ]
     return entries
+
+
+def run_confirm_seeds(run_dir: str | Path) -> tuple[int, ...]:
+    """The confirm seeds training's own criterion check used (``--criterion-confirm-seeds``),
+    or () if it used none or made no check."""
+    from scorpion_mjx.training.criterion import load_results
+
+    try:
+        checks = load_results(run_dir)
+    except (OSError, json.JSONDecodeError):
+        return ()
+    spec = (checks or {}).get("spec") or {}
+    return tuple(int(s) for s in spec.get("confirm_seeds") or ())
 
 
 def _cached_entries(out_dir: Path, protocol: dict[str, Any], log: Any) -> dict[int, dict]:
@@ -140,6 +158,7 @@ def sweep_run(
     min_step: int = 1,
     fresh: bool = False,
     every_report_seed: bool = False,
+    confirm_seeds: tuple[int, ...] | None = None,
     log: Any = print,
 ) -> dict[str, Any]:
     """Evaluate the run's checkpoints (oldest first); return and write the sweep's results.
@@ -150,6 +169,10 @@ def sweep_run(
     ``every_report_seed`` also evaluates every checkpoint on the report seeds (each entry's
     ``report``): converged runs over env steps on starts neither training nor the selection
     saw, for a curve of a run that never meets the criterion (3x the evaluations).
+    ``confirm_seeds``: further start seeds a checkpoint that meets the criterion on the
+    selection seed must pass too before it counts (in order, stopping at the first it fails);
+    None = those training's own criterion check used (:func:`run_confirm_seeds`), so the sweep
+    picks the checkpoint the run stopped at. Never a report seed.
     """
     from scorpion_mjx.evaluation import run_evaluation
     from scorpion_mjx.export import export_checkpoint
@@ -158,6 +181,10 @@ def sweep_run(
     run_dir = Path(run_dir).resolve()
     if select_seed in report_seeds:
         raise ValueError(f"the selection seed {select_seed} must not be a report seed")
+    confirm = run_confirm_seeds(run_dir) if confirm_seeds is None else tuple(confirm_seeds)
+    clash = sorted(set(confirm) & (set(report_seeds) | {select_seed}))
+    if clash:
+        raise ValueError(f"confirm seeds {clash} must be neither the selection nor a report seed")
     ckpts = [p for p in list_checkpoints(run_dir) if int(p.name) >= min_step]
     if not ckpts:
         raise CheckpointError(f"{run_dir}: no checkpoints to sweep")
@@ -207,6 +234,9 @@ def sweep_run(
         entries.append(entry)
         sel = entry["select"]
         hit = sel["converged"] >= criterion
+        if hit and confirm:
+            hit = _confirm(entry, confirm, criterion, out_dir, common)
+        entry["met"] = hit
         log(
             f"  step {step:>12,}  wall {entry['wall_s'] or float('nan'):7.1f}s  "
             f"{sel['converged']:>2}/{sel['runs']} converged, mean final "
@@ -217,6 +247,9 @@ def sweep_run(
                 + ", ".join(f"{r['converged']}/{r['runs']}" for r in entry["report"])
                 if "report" in entry
                 else ""
+            )
+            + "".join(
+                f"; seed {c['seed']} {c['converged']}/{c['runs']}" for c in entry.get("confirm", [])
             )
             + ("  <- criterion" if hit else "")
         )
@@ -229,7 +262,7 @@ def sweep_run(
     last = entries[-1]["step"]
     entries += [e for st, e in cached.items() if st < last]
     entries.sort(key=lambda e: e["step"])
-    first_hit = next((e for e in entries if e["select"]["converged"] >= criterion), None)
+    first_hit = next((e for e in entries if _met(e, criterion, confirm)), None)
     best = max(entries, key=_rank)  # the first of equals, i.e. the earliest
     pick = first_hit or best
     pick_file = out_dir / f"policy_{pick['step']:012d}.npz"
@@ -249,6 +282,7 @@ def sweep_run(
         "select_seed": select_seed,
         "protocol": protocol,
         "report_seeds": list(report_seeds),
+        "confirm_seeds": list(confirm),
         "criterion_met": first_hit is not None,
         "pick": {**pick, "reason": "first to meet the criterion" if first_hit else "best"},
         "time_to_criterion_s": first_hit["wall_s"] if first_hit else None,
@@ -263,6 +297,38 @@ def sweep_run(
     tmp.write_text(json.dumps(result, indent=2, default=_json_default))
     tmp.replace(out_dir / "sweep.json")
     return result
+
+
+def _confirm(
+    entry: dict[str, Any], seeds: tuple[int, ...], criterion: int, out_dir: Path, common: dict
+) -> bool:
+    """Check ``entry`` on the confirm ``seeds`` in order (reusing results it holds, from
+    training's check or an earlier sweep) until one fails; record them; True if all pass."""
+    from scorpion_mjx.evaluation import run_evaluation
+
+    done = {int(c["seed"]): c for c in entry.get("confirm", [])}
+    out = []
+    for s in seeds:
+        c = done.get(int(s))
+        if c is None:
+            policy_file = out_dir / f"policy_{int(entry['step']):012d}.npz"
+            rep = summarize_report(run_evaluation(str(policy_file), seed=int(s), **common))
+            c = {"seed": int(s), "converged": int(rep["converged"]), "runs": int(rep["runs"])}
+        out.append(c)
+        if c["converged"] < criterion:
+            break
+    entry["confirm"] = out
+    return all(c["converged"] >= criterion for c in out) and len(out) == len(seeds)
+
+
+def _met(entry: dict[str, Any], criterion: int, confirm: tuple[int, ...]) -> bool:
+    """``entry`` meets the criterion: the selection seed, then every confirm seed."""
+    if entry["select"]["converged"] < criterion:
+        return False
+    if not confirm:
+        return True
+    by_seed = {int(c["seed"]): c for c in entry.get("confirm", [])}
+    return all(s in by_seed and by_seed[s]["converged"] >= criterion for s in confirm)
 
 
 def _json_default(x: Any) -> Any:
@@ -302,6 +368,11 @@ def main(argv: list[str] | None = None) -> int:
         help="evaluate every checkpoint again instead of reusing sweep.json's results",
     )  # fmt: skip
     ap.add_argument(
+        "--confirm-seeds", default=None,
+        help="comma-separated seeds a checkpoint must pass too (default: the run's own "
+        "--criterion-confirm-seeds; '' = none)",
+    )  # fmt: skip
+    ap.add_argument(
         "--every-report-seed", action="store_true",
         help="also evaluate every checkpoint on the report seeds (a curve on unseen starts)",
     )  # fmt: skip
@@ -310,6 +381,11 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         seeds = tuple(int(s) for s in args.report_seeds.split(",") if s.strip())
+        confirm = (
+            None
+            if args.confirm_seeds is None
+            else tuple(int(s) for s in args.confirm_seeds.split(",") if s.strip())
+        )
         res = sweep_run(
             args.run_dir,
             criterion=args.criterion,
@@ -323,6 +399,7 @@ def main(argv: list[str] | None = None) -> int:
             min_step=args.min_step,
             fresh=args.fresh,
             every_report_seed=args.every_report_seed,
+            confirm_seeds=confirm,
         )
     except (CheckpointError, ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
