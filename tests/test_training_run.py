@@ -274,11 +274,12 @@ def test_scorpion_smoke_preset_reduces_distance(tmp_path):
 def test_wall_budget_ends_the_run_like_a_finished_one(tmp_path):
     """``--max-wall-s`` stops at the first eval after which another interval would not fit,
     keeps that checkpoint, and still exports the policy (a planned end, not a crash). It also
-    runs Brax PPO's ``bootstrap_on_timeout``, which needs the wrapper's ``time_out`` flag."""
+    runs Brax PPO's ``bootstrap_on_timeout``, which needs the wrapper's ``time_out`` flag, and
+    its adaptive-KL learning rate (``--desired-kl``), whose optimizer state differs."""
     run_dir = tmp_path / "run"
     res = subprocess.run(
         [sys.executable, str(ROOT / "train.py"), *POINTMASS, "--max-wall-s", "1",
-         "--bootstrap-on-timeout",
+         "--bootstrap-on-timeout", "--desired-kl", "0.01",
          "--run-dir", str(run_dir)],
         env=_env(tmp_path / "jax_cache"), capture_output=True, text=True, timeout=400,
     )  # fmt: skip
@@ -288,3 +289,16 @@ def test_wall_budget_ends_the_run_like_a_finished_one(tmp_path):
     ckpts = sorted(p.name for p in (run_dir / "checkpoints").iterdir())
     assert ckpts == [f"{PER_EVAL:012d}"]
     assert Policy.load(run_dir / "policy.npz").metadata["training_env_steps"] == PER_EVAL
+    assert json.loads((run_dir / "config.json").read_text())["train"]["desired_kl"] == 0.01
+
+
+def test_desired_kl_picks_brax_s_adaptive_schedule_and_rejects_bad_values():
+    from scorpion_mjx.training.presets import PRESETS, TrainConfig
+    from scorpion_mjx.training.runner import lr_schedule_kwargs
+
+    assert lr_schedule_kwargs(None) == {}
+    assert lr_schedule_kwargs(0.01) == {"learning_rate_schedule": "ADAPTIVE_KL", "desired_kl": 0.01}
+    assert all(p.desired_kl is None for p in PRESETS.values())  # the paper's fixed rate
+    for bad in (0.0, -0.01, 1.5):
+        with pytest.raises(ValueError, match="desired_kl"):
+            TrainConfig(desired_kl=bad).validate()

@@ -10,6 +10,7 @@ declare -A ARGS=(
   [e8]="--num-updates-per-batch 8"                             # twice the SGD epochs per batch
   [n4k]="--num-envs 4096 --batch-size 128"                     # half the envs, same minibatches
   [lr3]="--learning-rate 3e-4"
+  [kl]="--desired-kl 0.01"                                     # adaptive-KL learning rate (RSL-RL's)
 )
 l=$(left); W=$(( l - 20 ))
 for k in ${SETTINGS:-u10 n4k}; do

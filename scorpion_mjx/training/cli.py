@@ -46,6 +46,8 @@ HELP = {
     "num_evals": "evals (and checkpoints) including the one before training",
     "num_eval_envs": "episodes per eval",
     "learning_rate": "Adam learning rate (paper: 1e-3)",
+    "desired_kl": "adapt the learning rate to keep the policy KL per update near this value "
+    "(Brax's ADAPTIVE_KL schedule; 'none' = the fixed rate, the paper's)",
     "entropy_cost": "entropy coefficient (paper: 5e-4)",
     "discounting": "discount factor (paper: 0.99)",
     "gae_lambda": "GAE lambda",

@@ -154,6 +154,10 @@ class TrainConfig:
     num_eval_envs: int = 128
     # --- PPO (paper values where the paper gives them) -------------------------------------
     learning_rate: float = 1e-3
+    #: Adapt the learning rate to keep each update's policy KL near this value (Brax's
+    #: ``ADAPTIVE_KL`` schedule, as RSL-RL's PPO: /1.5 above twice it, x1.5 below half,
+    #: within 1e-5-1e-2, starting from ``learning_rate``); None = the fixed rate (the paper).
+    desired_kl: float | None = None
     entropy_cost: float = 5e-4
     discounting: float = 0.99
     gae_lambda: float = 0.95
@@ -332,6 +336,8 @@ class TrainConfig:
                 CriterionSpec(confirm_seeds=tuple(self.criterion_confirm_seeds))
             except ValueError as exc:
                 errs.append(f"criterion_confirm_seeds: {exc}")
+        if self.desired_kl is not None and not (0 < self.desired_kl < 1):
+            errs.append(f"desired_kl must be in (0, 1) (or None), got {self.desired_kl}")
         if self.criterion_workers is not None and self.criterion_workers <= 0:
             errs.append("criterion_workers must be positive (or None)")
         if not (math.isfinite(self.mirror_loss) and self.mirror_loss >= 0):

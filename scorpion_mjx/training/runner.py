@@ -264,6 +264,14 @@ def _fit_restored_normaliser(
 # ----------------------------------------------------------------------------------------
 # run directory
 # ----------------------------------------------------------------------------------------
+def lr_schedule_kwargs(desired_kl: float | None) -> dict[str, Any]:
+    """Brax ``ppo.train`` arguments of the learning-rate schedule: none for the fixed rate,
+    its adaptive-KL schedule aiming at ``desired_kl`` otherwise (``TrainConfig.desired_kl``)."""
+    if desired_kl is None:
+        return {}
+    return {"learning_rate_schedule": "ADAPTIVE_KL", "desired_kl": float(desired_kl)}
+
+
 def new_run_dir(cfg: TrainConfig) -> Path:
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     name = cfg.name or cfg.preset
@@ -736,6 +744,7 @@ def run_training(
             num_minibatches=cfg.num_minibatches,
             num_updates_per_batch=cfg.num_updates_per_batch,
             learning_rate=cfg.learning_rate,
+            **lr_schedule_kwargs(cfg.desired_kl),
             entropy_cost=cfg.entropy_cost,
             discounting=cfg.discounting,
             gae_lambda=cfg.gae_lambda,
