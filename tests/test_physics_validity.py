@@ -197,8 +197,11 @@ def test_validity_cli_writes_a_benchmark_record(tmp_path):
 
 
 @pytest.mark.slow
-def test_randomized_worlds_in_mjx():
+def test_randomized_worlds_in_mjx(monkeypatch):
+    """No NaN, no bad acceleration, every loop under 1 mm; and the record names the world of
+    each gap event (counted here from 0.05 mm, so that there are some to name)."""
     pytest.importorskip("jax")
+    monkeypatch.setattr(V, "GAP_LIMIT_M", 5e-5)
     rec = V.run_mjx(
         scene_path(),
         num_envs=4,
@@ -209,4 +212,10 @@ def test_randomized_worlds_in_mjx():
         seed=2,
     )
     assert rec["nan_count"] == 0 and rec["warning_count"] == 0
-    assert rec["gap_steps_over_limit"] == 0 and rec["max_loop_gap_mm"] < 1.0
+    assert rec["max_loop_gap_mm"] < 1.0
+    assert rec["gap_steps_over_limit"] > 0 and len(rec["failures"]) == min(
+        20, rec["gap_steps_over_limit"]
+    )
+    event = rec["failures"][0]
+    assert event["what"] == "gap" and event["gap_mm"] >= 0.05 and 0 <= event["env"] < 4
+    assert any(label.startswith("friction(") for label in event["scenario"])

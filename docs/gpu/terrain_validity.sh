@@ -1,16 +1,31 @@
 #!/usr/bin/env bash
 # Device call: physics validity on uneven ground on the GPU (NaN, bad acceleration, loop gap
 # >= 1 mm under random actions over the randomization range, 5 rad/s), 1,048,576 env steps
-# each: MuJoCo Warp on rough ground, MJX-JAX on rough ground, MuJoCo Warp on the step field.
-# MuJoCo Warp at 1,024 envs: at 4,096 its heightfield collision asked for 5.3 GB more than
-# the card had left (2026-12-22). Since 2026-12-22 the terrain variant keeps the floor plane
-# under its heightfield patch (scenarios/terrain.py), which these figures are to confirm.
-# Usage (after call 1, carry .gpuwB): TOTAL=330 bash docs/gpu/terrain_validity.sh
+# each. MuJoCo Warp at 1,024 envs: at 4,096 its heightfield collision asked for 5.3 GB more
+# than an H100 had left (2026-12-22).
+# Where it stands (2026-12-22, docs/physics_validity.md): with the floor plane under the
+# heightfield patch, MuJoCo Warp on rough ground still had 5 env steps with a loop gap >= 1 mm
+# (max 3.75 mm, one H200) and heightfield-collision overflows. This call names the worlds of
+# those events (the record's "failures", new that day) and tries the solver budget: the same
+# run on a copy of the scene with 50 Newton / 50 line-search iterations (C MuJoCo's rough-ground
+# gaps were unconverged solves). Then MJX-JAX on rough ground (its 4,096-env run needed more
+# than 150 s: 2,048 envs here) and MuJoCo Warp on the step field.
+# Usage (after call 1, carry .gpuwB): TOTAL=560 bash docs/gpu/terrain_validity.sh
 source docs/gpu/lib.sh
-step warp-rough 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
+python - <<'EOF'
+import mujoco
+s = mujoco.MjSpec.from_file("models/mjcf/scene.xml")
+s.option.iterations = s.option.ls_iterations = 50
+open("models/mjcf/_scene_iter50.xml", "w").write(s.to_xml())
+EOF
+step warp-rough 200 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
   --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain, floor plane under the patch"
-step mjx-rough 150 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 4096 --env-steps 1048576 \
+step warp-rough-iter50 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
+  --terrain rough --model models/mjcf/_scene_iter50.xml --out "$R/validity-warp-rough-iter50.json" \
+  --note "MuJoCo Warp on rough terrain, the scene with 50 / 50 solver iterations (diagnosis)"
+step mjx-rough 200 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 2048 --env-steps 1048576 \
   --terrain rough --out "$R/validity-mjx-rough.json" --note "MJX-JAX on rough terrain, floor plane under the patch"
 step warp-steps 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
   --terrain steps --out "$R/validity-warp-steps.json" --note "MuJoCo Warp on the step field, floor plane under the patch"
+rm -f models/mjcf/_scene_iter50.xml
 log done; pack

@@ -316,7 +316,8 @@ def run_mjx(
     vinit = jax.jit(jax.vmap(init, in_axes=(None, 0)))
     key = jax.random.PRNGKey(seed)
     key, k0 = jax.random.split(key)
-    batched, axes = sc.domain_randomize(model, jax.random.split(k0, num_envs), spec, robot)
+    keys = jax.random.split(k0, num_envs)
+    batched, axes = sc.domain_randomize(model, keys, spec, robot)
     vstep = jax.jit(jax.vmap(control_step, in_axes=(axes, 0, 0)))
     rng = np.random.default_rng(seed)
     state = vinit(model, lay.start_qpos(rng.uniform(size=(num_envs, 3))))
@@ -329,13 +330,21 @@ def run_mjx(
     log(f"  compiled in {rec['compile_s']:.1f}s")
 
     counts = {"nan_count": 0, "warning_count": 0, "gap_steps_over_limit": 0, "max_loop_gap_mm": 0.0}
+    worst: list[dict[str, Any]] = []
+
+    def world(i: int) -> list[str]:
+        """The scenarios drawn for env ``i`` this episode (its uniforms, as the batch drew them)."""
+        u = np.asarray(sc.randomize.uniforms_for(spec, keys[i]))
+        return [p.label() for p in sc.randomize.scenarios_from_uniforms(spec, u)]
+
     steps_done, k = 0, 0
     ever_bad = np.zeros(num_envs, bool)
     t0 = time.perf_counter()
     while steps_done < env_steps:
         if k and k % episode_steps == 0:
             key, kr = jax.random.split(key)
-            batched, _ = sc.domain_randomize(model, jax.random.split(kr, num_envs), spec, robot)
+            keys = jax.random.split(kr, num_envs)
+            batched, _ = sc.domain_randomize(model, keys, spec, robot)
             state = vinit(model, lay.start_qpos(rng.uniform(size=(num_envs, 3))))
             ever_bad[:] = False
         actions = rng.uniform(-1.0, 1.0, size=(num_envs, 3))
@@ -349,9 +358,17 @@ def run_mjx(
         if ok.any():
             counts["max_loop_gap_mm"] = max(counts["max_loop_gap_mm"], float(gap[ok].max()) * 1e3)
         counts["gap_steps_over_limit"] += int((gap[ok] >= GAP_LIMIT_M).sum())
+        # which worlds: the first 20 events, each with its env's draws (to re-run it alone)
+        for i in np.flatnonzero(new_bad | (ok & (gap >= GAP_LIMIT_M)))[: max(0, 20 - len(worst))]:
+            what = "warning" if huge[i] else "nan" if nonfinite[i] else "gap"
+            worst.append(
+                {"episode": k // episode_steps, "env": int(i), "step": k % episode_steps,
+                 "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i))}
+            )  # fmt: skip
         steps_done += num_envs
         k += 1
     wall = time.perf_counter() - t0
+    rec["failures"] = worst
     _summary(rec, counts, steps_done, wall)
     rec["peak_mem_bytes"], rec["peak_mem_kind"] = peak_memory(use_jax=True)
     return rec

@@ -14,9 +14,9 @@ The heightfield is a patch (+-1.5 m, the arena and half a metre beyond); the flo
 stays under it, ``FLOOR_BELOW_TERRAIN_M`` below its lowest point, so the world has no edge.
 Without it, a robot that left the patch fell into the void: under random actions on a
 low-friction slope, 4 of 300 five-second episodes slid off and fell 19-32 m (C MuJoCo,
-2026-12-22); on one H100 the same benchmark in MuJoCo Warp had 81 heightfield overflows and
-13 env steps with a loop gap of 1-4.8 mm in 1,048,576, most likely from robots falling past
-the patch's side (docs/physics_validity.md). The heights in the heightfield
+2026-12-22). MuJoCo Warp's loop-gap events on rough ground (13 env steps >= 1 mm in
+1,048,576 before, on one H100) were not all of that: 5 remained with the floor (one H200;
+docs/physics_validity.md). The heights in the heightfield
 are normalised to [0, 1]; the depth scale is a model field per env in both engines
 (``hfield_data`` scaled and the geom lowered), so :class:`Rough` and :class:`StepField` can
 randomize their height below the height the variant was compiled with.
