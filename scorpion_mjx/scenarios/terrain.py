@@ -8,7 +8,10 @@ each foot with the few cells under it, where boxes would add a geom pair per foo
 
 The ground is carved below the nominal floor: its highest points are at z = 0, the rest down
 to -``height``. The robot's start pose (made for the flat floor) thus never starts inside the
-ground; it drops at most the terrain's height at the start.
+ground; it drops at most the terrain's height at the start. The heights in the heightfield
+are normalised to [0, 1]; the depth scale is a model field per env in both engines
+(``hfield_data`` scaled and the geom lowered), so :class:`Rough` and :class:`StepField` can
+randomize their height below the height the variant was compiled with.
 
 The heightfield is a patch (+-1.5 m, the arena and half a metre beyond); the floor plane
 stays under it, ``FLOOR_BELOW_TERRAIN_M`` below its lowest point, so the world has no edge.
@@ -16,10 +19,7 @@ Without it, a robot that left the patch fell into the void: under random actions
 low-friction slope, 4 of 300 five-second episodes slid off and fell 19-32 m (C MuJoCo,
 2026-12-22). MuJoCo Warp's loop-gap events on rough ground (13 env steps >= 1 mm in
 1,048,576 before, on one H100) were not all of that: 5 remained with the floor (one H200;
-docs/physics_validity.md). The heights in the heightfield
-are normalised to [0, 1]; the depth scale is a model field per env in both engines
-(``hfield_data`` scaled and the geom lowered), so :class:`Rough` and :class:`StepField` can
-randomize their height below the height the variant was compiled with.
+docs/physics_validity.md).
 """
 
 from __future__ import annotations
