@@ -226,6 +226,17 @@ def test_terrain_variant_carves_a_heightfield_over_the_lowered_floor(robot):
     assert env.base_pos_m[2] < env.home_qpos[2]  # it stands in the carved ground
 
 
+def test_terrain_needs_a_floor_plane_at_the_origin():
+    spec = mujoco.MjSpec.from_file(str(scene_path()))
+    spec.delete(spec.geom("floor"))
+    with pytest.raises(sc.ScenarioError, match="no geom named 'floor'"):
+        sc.Rough(height_cm=2.0).terrain().add_to(spec)
+    spec = mujoco.MjSpec.from_file(str(scene_path()))
+    spec.geom("floor").pos = [0.0, 0.0, 0.1]
+    with pytest.raises(sc.ScenarioError, match="a plane at the origin"):
+        sc.Rough(height_cm=2.0).terrain().add_to(spec)
+
+
 def test_off_the_terrain_patch_the_robot_stands_on_the_floor():
     """The heightfield covers +-1.5 m; past its edge the floor plane carries the robot. Before
     2026-12-22 the world ended there: a robot sliding off a slope fell 19-32 m in 5 s."""
