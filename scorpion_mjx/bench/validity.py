@@ -357,9 +357,10 @@ def run_mjx(
         ok = ~ever_bad
         if ok.any():
             counts["max_loop_gap_mm"] = max(counts["max_loop_gap_mm"], float(gap[ok].max()) * 1e3)
-        counts["gap_steps_over_limit"] += int((gap[ok] >= GAP_LIMIT_M).sum())
+        over = ok & (gap >= GAP_LIMIT_M)
+        counts["gap_steps_over_limit"] += int(over.sum())
         # which worlds: the first 20 events, each with its env's draws (to re-run it alone)
-        for i in np.flatnonzero(new_bad | (ok & (gap >= GAP_LIMIT_M)))[: max(0, 20 - len(worst))]:
+        for i in np.flatnonzero(new_bad | over)[: max(0, 20 - len(worst))]:
             what = "warning" if huge[i] else "nan" if nonfinite[i] else "gap"
             worst.append(
                 {"episode": k // episode_steps, "env": int(i), "step": k % episode_steps,

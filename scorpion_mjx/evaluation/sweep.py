@@ -318,7 +318,7 @@ def _confirm(
         if c["converged"] < criterion:
             break
     entry["confirm"] = out
-    return all(c["converged"] >= criterion for c in out) and len(out) == len(seeds)
+    return _met(entry, criterion, seeds)
 
 
 def _met(entry: dict[str, Any], criterion: int, confirm: tuple[int, ...]) -> bool:

@@ -228,6 +228,14 @@ def _training_wrap_fn(on_env_steps: Any = None):
     return wrap
 
 
+def lr_schedule_kwargs(desired_kl: float | None) -> dict[str, Any]:
+    """Brax ``ppo.train`` arguments of the learning-rate schedule: none for the fixed rate,
+    its adaptive-KL schedule aiming at ``desired_kl`` otherwise (``TrainConfig.desired_kl``)."""
+    if desired_kl is None:
+        return {}
+    return {"learning_rate_schedule": "ADAPTIVE_KL", "desired_kl": float(desired_kl)}
+
+
 def _fit_restored_normaliser(
     restore_params: Any, obs_size: Any, *, from_file: bool, source: Any
 ) -> Any:
@@ -264,14 +272,6 @@ def _fit_restored_normaliser(
 # ----------------------------------------------------------------------------------------
 # run directory
 # ----------------------------------------------------------------------------------------
-def lr_schedule_kwargs(desired_kl: float | None) -> dict[str, Any]:
-    """Brax ``ppo.train`` arguments of the learning-rate schedule: none for the fixed rate,
-    its adaptive-KL schedule aiming at ``desired_kl`` otherwise (``TrainConfig.desired_kl``)."""
-    if desired_kl is None:
-        return {}
-    return {"learning_rate_schedule": "ADAPTIVE_KL", "desired_kl": float(desired_kl)}
-
-
 def new_run_dir(cfg: TrainConfig) -> Path:
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     name = cfg.name or cfg.preset
