@@ -4,6 +4,8 @@ background thread while JAX compiles, and XLA's GPU autotuning off when asked.""
 from __future__ import annotations
 
 import importlib.util
+import threading
+import time
 
 import pytest
 
@@ -47,10 +49,134 @@ def test_the_warmup_steps_one_world_of_the_model_with_mujoco_warp():
     m = mujoco.MjModel.from_xml_path(str(scene_path()))
     ncon, rows = warp_capacities(warp_ready_model(m))
     sizes = {"naconmax": ncon * 4, "njmax": rows, "worlds": 4}
-    w = WarpWarmup(m, sizes, print, device="cpu").start()
+    w = WarpWarmup(m, sizes, print, device="cpu", workers=2).start()
     w.join(timeout=600)
     assert w.error is None and w.seconds is not None and w.seconds > 0
     assert "built in the background" in w.describe()
+    summary = w.summary()
+    assert summary["modules_found"] > 20 and summary["build_errors"] == []
     broken = WarpWarmup(m, sizes, print, device="no-such-device").start()
     broken.join(timeout=60)
     assert broken.error and "failed" in broken.describe()  # reported, not raised
+
+
+class FakeModule:
+    """Warp's Module as far as ModuleBuilds sees it: ``load`` builds once per variant (slowly)
+    and returns an exec; ``launch`` calls it the way ``wp.launch`` does."""
+
+    builds: list = []
+
+    def __init__(self, name, fail=False):
+        self.name, self.fail, self.execs = name, fail, {}
+
+    def load(self, device, block_dim=None):
+        key = (device, block_dim)
+        if key not in self.execs:
+            time.sleep(0.05)
+            if self.fail:
+                raise RuntimeError("nvrtc said no")
+            FakeModule.builds.append((self.name, threading.get_ident()))
+            self.execs[key] = f"exec:{self.name}"
+        return self.execs[key]
+
+
+def launch(module, block_dim=None):  # named as Warp's, whose loads the dry run skips
+    return module.load("cuda:0", block_dim)
+
+
+def query(module):  # any other caller (an occupancy query) gets a real load
+    return module.load("cuda:0")
+
+
+def test_module_builds_dry_run_records_launches_and_builds_each_module_once_in_parallel():
+    from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
+
+    FakeModule.builds = []
+    mods = [FakeModule(f"m{i}") for i in range(6)]
+    other = FakeModule("queried")
+    original = FakeModule.__dict__["load"]
+    seen_in_dry_run = []
+
+    def step():
+        for i, m in enumerate(mods):
+            seen_in_dry_run.append(launch(m, block_dim=64 if i == 0 else None))
+        launch(mods[1])  # asked twice: recorded once
+        assert query(other) == "exec:queried"
+
+    with ModuleBuilds(FakeModule) as builds:
+        assert FakeModule.__dict__["load"] is not original
+        assert builds.dry_run(step) == 6 and builds.modules == 6
+        assert seen_in_dry_run == [None] * 6
+        assert FakeModule.builds == [("queried", threading.get_ident())]
+        assert [m.name for m, _, _ in builds.recorded] == [f"m{i}" for i in range(6)]
+        assert builds.recorded[0][2] == 64
+        # another thread's launch is real in the dry run's absence
+        got = []
+        t = threading.Thread(target=lambda: got.append(launch(FakeModule("elsewhere"))))
+        t.start()
+        t.join()
+        assert got == ["exec:elsewhere"]
+        builds.build(workers=3)
+    assert FakeModule.__dict__["load"] is original  # the patch is gone
+    built = [name for name, _ in FakeModule.builds if name.startswith("m")]
+    assert sorted(built) == [f"m{i}" for i in range(6)]  # each once
+    assert len({tid for name, tid in FakeModule.builds if name.startswith("m")}) > 1
+    assert (("cuda:0", 64) in mods[0].execs) and builds.errors == []
+    assert launch(mods[0], 64) == "exec:m0" and len(FakeModule.builds) == 8  # nothing rebuilt
+
+
+def test_module_builds_make_another_threads_load_wait_instead_of_building_twice():
+    from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
+
+    FakeModule.builds = []
+    mods = [FakeModule(f"w{i}") for i in range(4)]
+    results = []
+    with ModuleBuilds(FakeModule) as builds:
+        builds.dry_run(lambda: [launch(m) for m in mods])
+        pool = threading.Thread(target=builds.build, kwargs={"workers": 1})
+        pool.start()  # one worker, w0 first; the "JAX program" launches w3, queued last
+        results.append(launch(mods[3]))
+        pool.join()
+    assert results == ["exec:w3"]
+    names = [n for n, _ in FakeModule.builds]
+    assert sorted(names) == ["w0", "w1", "w2", "w3"]  # w3 built once, by the pool
+    assert builds.waits == 1 and builds.waited_s > 0.05
+
+
+def test_module_builds_keep_a_failed_build_as_an_error_and_release_its_waiters():
+    from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
+
+    bad, good = FakeModule("bad", fail=True), FakeModule("good")
+    with ModuleBuilds(FakeModule) as builds:
+        builds.dry_run(lambda: (launch(bad), launch(good)))
+        builds.build(workers=2)
+    assert len(builds.errors) == 1 and "bad: nvrtc said no" in builds.errors[0]
+    assert good.execs and not bad.execs
+    with pytest.raises(RuntimeError, match="nvrtc"):  # the launch still reports it
+        launch(bad)
+
+
+def test_module_builds_dry_run_restores_the_thread_when_the_function_raises():
+    from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
+
+    m = FakeModule("after")
+
+    def boom():
+        raise ValueError("dry run broke")
+
+    with ModuleBuilds(FakeModule) as builds:
+        with pytest.raises(ValueError, match="dry run broke"):
+            builds.dry_run(boom)
+        assert launch(m) == "exec:after"  # this thread loads for real again
+
+
+def test_build_workers_reads_the_environment_and_refuses_nonsense(monkeypatch):
+    from scorpion_mjx.envs.warp_warmup import build_workers
+
+    monkeypatch.setenv("SCORPION_MJX_WARP_BUILD_WORKERS", "5")
+    assert build_workers() == 5
+    monkeypatch.setenv("SCORPION_MJX_WARP_BUILD_WORKERS", "many")
+    with pytest.raises(ValueError, match="whole number"):
+        build_workers()
+    monkeypatch.delenv("SCORPION_MJX_WARP_BUILD_WORKERS")
+    assert build_workers() >= 2

@@ -95,6 +95,33 @@ def test_compile_cache_enable_points_jax_at_the_directory(monkeypatch, tmp_path)
 # ----------------------------------------------------------------------------------------
 # compile log
 # ----------------------------------------------------------------------------------------
+def test_compile_log_reads_module_lines_printed_by_several_threads_at_once():
+    """print() writes a line and its newline separately; Warp's parallel builds print from
+    threads at once, so lines are assembled per thread, not spliced."""
+    import io
+    import threading
+
+    from scorpion_mjx.training.compile_log import _Tee
+
+    lines, sink = [], io.StringIO()
+    tee = _Tee(sink, lines.append)
+    go = threading.Barrier(4)
+
+    def printer(k):
+        go.wait()
+        for i in range(50):
+            tee.write(f"Module m{k}_{i} load on device 'cuda:0' took 1.00 ms  (compiled)")
+            tee.write("\n")
+
+    threads = [threading.Thread(target=printer, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(lines) == 200 and all(line.count("Module") == 1 for line in lines)
+    assert sink.getvalue().count("\n") == 200  # everything written through
+
+
 def test_compile_log_names_programs_by_window_and_reads_warp_module_loads(capsys):
     import jax
     import jax.numpy as jnp
@@ -119,6 +146,7 @@ def test_compile_log_names_programs_by_window_and_reads_warp_module_loads(capsys
     assert summary["warp_compile_s"] == pytest.approx(1.5)
     assert "took 1500.00 ms" in capsys.readouterr().out  # the lines are still printed
     assert cl.group_of("jit(reset)", 0.0, {}) == "env reset / init"
+    assert {"end", "thread"} <= set(summary["warp_events"][0])
     assert cl.group_of("jit(_fun)", 5.0, {"training_start": 1.0, "first_epoch_end": 9.0}) == (
         "training step (first epoch)"
     )

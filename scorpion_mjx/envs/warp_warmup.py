@@ -3,18 +3,25 @@
 From cold caches, one ``python train.py`` on an H200 (2026-12-17, mujoco-mjx 4.1.0, warp-lang
 1.20.1) spent 49-53 s tracing and compiling the PPO training step in XLA and then, at the
 step's first launch, 45-47 s building MuJoCo Warp's 54 CUDA modules one after another: two
-independent pieces of host-side work, run back to back. :func:`start` steps one world of the
-same model with MuJoCo Warp directly (no JAX) in a daemon thread, so its modules are built, and
-written to Warp's kernel cache, while the main thread traces and compiles; when the JAX program
-first launches a kernel its module is already loaded or cached. Warp builds modules from
-several threads safely (codegen under its own lock, one build directory per thread), so a
-module the JAX program needs before the thread reaches it is simply built there.
+independent pieces of host-side work, run back to back. :func:`start` builds them in a daemon
+thread while the main thread traces and compiles.
 
-Nothing here changes what is simulated: the thread's world is a scratch copy.
+A first version (2026-12-17) stepped one world in the thread, so the modules were built one at
+a time, in the order the JAX program builds them too: on one H100 (2026-12-22) the thread and
+the main thread each built the same 26 modules, ~26 s of serial work on the critical path
+either way. Now the thread finds the step's modules in a dry run and builds them on a pool of
+threads, and a load of one of them from the JAX program waits for the pool's build
+(:mod:`scorpion_mjx.envs.warp_module_builds`); then it steps the worlds once, which builds
+whatever the dry run missed. The worlds are sized as the physics' (``nworld``, contact and row
+capacities), since MuJoCo Warp picks some kernels' launch shapes from the batch size.
+
+Nothing here changes what is simulated: the thread's worlds are a scratch copy.
 """
 
 from __future__ import annotations
 
+import functools
+import os
 import threading
 import time
 from collections.abc import Callable
@@ -22,7 +29,7 @@ from typing import Any
 
 
 class WarpWarmup:
-    """A background MuJoCo Warp step of one world; ``join()`` waits and re-raises nothing."""
+    """A background build of MuJoCo Warp's modules for a model; ``join()`` re-raises nothing."""
 
     def __init__(
         self,
@@ -30,13 +37,18 @@ class WarpWarmup:
         warp_sizes: dict[str, int] | None,
         log: Callable,
         device: str = "cuda:0",
+        workers: int | None = None,
     ) -> None:
         self._mj_model = mj_model
         self._device = device
         self._sizes = dict(warp_sizes or {})
         self._log = log
+        self.workers = build_workers() if workers is None else max(1, int(workers))
         self.seconds: float | None = None
+        self.built_s: float | None = None
         self.error: str | None = None
+        #: The parallel build (a ``ModuleBuilds``) once it ran.
+        self.builds: Any = None
         self._thread = threading.Thread(target=self._run, name="warp-warmup", daemon=True)
 
     def start(self) -> WarpWarmup:
@@ -50,17 +62,21 @@ class WarpWarmup:
             from mujoco.mjx.third_party import mujoco_warp as mjw
 
             from scorpion_mjx.envs.physics_mjx import warp_ready_model
+            from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
 
             mj_model = warp_ready_model(self._mj_model)
-            njmax = self._sizes.get("njmax")
-            naconmax = self._sizes.get("naconmax")
-            per_world = max(1, (naconmax or 1) // max(1, self._sizes.get("worlds", 1)))
+            kw: dict[str, int] = {"nworld": max(1, int(self._sizes.get("worlds", 1)))}
+            for name in ("naconmax", "njmax"):
+                if self._sizes.get(name):
+                    kw[name] = int(self._sizes[name])
             with wp.ScopedDevice(self._device):
                 m = mjw.put_model(mj_model)
-                kw: dict[str, int] = {"nworld": 1, "naconmax": per_world}
-                if njmax:
-                    kw["njmax"] = njmax
                 d = mjw.make_data(mj_model, **kw)
+                with ModuleBuilds(_warp_module_class()) as builds:
+                    self.builds = builds
+                    builds.dry_run(functools.partial(mjw.step, m, d))
+                    builds.build(self.workers)
+                    self.built_s = time.monotonic() - t0
                 mjw.step(m, d)
                 wp.synchronize_device(self._device)
             self.seconds = time.monotonic() - t0
@@ -70,12 +86,60 @@ class WarpWarmup:
     def join(self, timeout: float | None = None) -> None:
         self._thread.join(timeout)
 
+    def summary(self) -> dict[str, Any]:
+        """What the warm-up did, for the run's timings.json."""
+        b = self.builds
+        return {
+            "workers": self.workers,
+            "modules_found": None if b is None else b.modules,
+            "built_s": self.built_s,
+            "build_s": None if b is None else b.build_s,
+            "seconds": self.seconds,
+            "loads_waited": None if b is None else b.waits,
+            "waited_s": None if b is None else b.waited_s,
+            "build_errors": [] if b is None else list(b.errors),
+            "error": self.error,
+        }
+
     def describe(self) -> str:
         if self.error:
             return f"MuJoCo Warp warm-up failed ({self.error}); its modules build on first use"
         if self.seconds is None:
             return "MuJoCo Warp warm-up still running"
-        return f"MuJoCo Warp modules built in the background in {self.seconds:.1f}s"
+        b = self.builds
+        text = (
+            f"MuJoCo Warp modules built in the background in {self.seconds:.1f}s: "
+            f"{b.modules} found by a dry run, built on {self.workers} threads in "
+            f"{b.build_s:.1f}s; the JAX program waited {b.waited_s:.1f}s for {b.waits} of them"
+        )
+        if b.errors:
+            text += f"; {len(b.errors)} failed there (built at their launch): {b.errors[0]}"
+        return text
+
+
+def build_workers() -> int:
+    """Threads for the parallel build: ``SCORPION_MJX_WARP_BUILD_WORKERS``, else the CPU count
+    less two (the main thread traces and compiles JAX meanwhile), at least 2."""
+    value = os.environ.get("SCORPION_MJX_WARP_BUILD_WORKERS")
+    if value:
+        try:
+            return max(1, int(value))
+        except ValueError:
+            raise ValueError(
+                f"SCORPION_MJX_WARP_BUILD_WORKERS must be a whole number, got {value!r}"
+            ) from None
+    return max(2, (os.cpu_count() or 2) - 2)
+
+
+def _warp_module_class() -> Any:
+    """Warp's ``Module``, whose loader :class:`ModuleBuilds` patches; checked, so a Warp that
+    moved it fails the warm-up with a message instead of patching the wrong thing."""
+    from warp._src import context
+
+    cls = getattr(context, "Module", None)
+    if cls is None or "load" not in vars(cls):
+        raise RuntimeError("this warp-lang has no warp._src.context.Module.load to build from")
+    return cls
 
 
 def start(physics: Any, log: Callable[[str], None] = print) -> WarpWarmup | None:

@@ -77,15 +77,25 @@ class _Handler(logging.Handler):
 
 
 class _Tee:
-    """A text stream that writes through and hands complete lines to a callback."""
+    """A text stream that writes through and hands complete lines to a callback.
+
+    Lines are assembled per thread: ``print`` writes a message and its newline in two calls,
+    and MuJoCo Warp's module builds print from several threads at once
+    (:mod:`scorpion_mjx.envs.warp_module_builds`), so one shared buffer would splice them."""
 
     def __init__(self, stream: Any, on_line: Any) -> None:
-        self._stream, self._on_line, self._buf = stream, on_line, ""
+        self._stream, self._on_line = stream, on_line
+        self._bufs: dict[int, str] = {}
+        self._lock = threading.Lock()
 
     def write(self, text: str) -> int:
-        self._buf += text
-        while "\n" in self._buf:
-            line, self._buf = self._buf.split("\n", 1)
+        tid = threading.get_ident()
+        with self._lock:
+            buf = self._bufs.pop(tid, "") + text
+            *lines, rest = buf.split("\n")
+            if rest:
+                self._bufs[tid] = rest
+        for line in lines:
             self._on_line(line)
         return self._stream.write(text)
 
@@ -127,6 +137,8 @@ class CompileLog:
                         "device": m.group(2),
                         "s": float(m.group(3)) / 1000.0,
                         "compiled": "compiled" in m.group(4),
+                        "end": time.monotonic(),
+                        "thread": threading.current_thread().name,
                     }
                 )
 

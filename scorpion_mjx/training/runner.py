@@ -814,6 +814,8 @@ def run_training(
         "eval_s": logger.eval_s,
         "env_steps_per_s": (logger.trained_steps / logger.train_s) if logger.train_s else 0.0,
     }
+    if warmup is not None:
+        timings["warp_warmup"] = warmup.summary()
     final_step = last_saved["step"]
     log(
         f"done: {final_step:,} env steps in {wall:.1f}s wall — compile {timer.total_s:.1f}s, "

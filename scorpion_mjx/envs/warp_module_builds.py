@@ -1,0 +1,126 @@
+"""Build the Warp modules a function launches in parallel, and let other threads wait for them.
+
+Warp builds a module (codegen, then NVRTC) when a kernel of it is first launched, so a MuJoCo
+Warp step from cold caches builds its ~40 CUDA modules one after another: ~26 s on one H100's
+host (2026-12-22, mujoco-mjx 4.2.0, warp-lang 1.20.1). Warp itself can build modules from
+several threads (``wp.force_load(max_workers=...)``: codegen under its lock, the compiler
+outside it), but it only knows the modules already defined, and MuJoCo Warp defines most of its
+kernels while it runs (closures specialised to the model, the sizes and the options).
+
+:class:`ModuleBuilds` finds them with a *dry run*: it calls the function once with
+``Module.load`` answering ``None`` to every launch made from that thread, which makes
+``wp.launch`` return without launching (Warp's own early return for a module that did not
+load), and records each ``(module, device, block_dim)`` asked for, in order. Loads made on the
+way for other reasons (an occupancy query that needs the binary) are real. It then builds the
+recorded modules in a thread pool, and while it does, a load of one of them from any other
+thread (the JAX program's first launch) waits for that build instead of building the same
+module a second time, as it did before (the earlier warm-up thread and the main thread built 26
+of the same modules each, 2026-12-22 logs).
+
+The patch of ``Module.load`` is installed for the warm-up only and removed after it; it never
+changes what a launch computes: a thread other than the dry run's gets the original load, at
+most later.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+#: The longest another thread waits for a module the pool is building before building it itself.
+WAIT_LIMIT_S = 600.0
+
+
+class ModuleBuilds:
+    """Record a function's module loads in a dry run, build them in parallel, make others wait.
+
+    ``module_cls`` is Warp's ``Module`` class (a stand-in in tests); use as a context manager
+    (``with ModuleBuilds(cls) as builds: builds.dry_run(fn); builds.build(workers)``).
+    """
+
+    def __init__(self, module_cls: Any) -> None:
+        self._cls = module_cls
+        self._orig = module_cls.__dict__["load"]
+        self._dry_thread: int | None = None
+        self._seen: set[tuple[int, str, Any]] = set()
+        #: ``(module, device, block_dim)`` the dry run's launches asked for, first-asked order.
+        self.recorded: list[tuple[Any, Any, Any]] = []
+        self._pending: dict[int, threading.Event] = {}
+        self.errors: list[str] = []
+        self.build_s: float | None = None
+        self.waits = 0
+        self.waited_s = 0.0
+        self._lock = threading.Lock()
+
+    # --- the patch --------------------------------------------------------------------------
+    def __enter__(self) -> ModuleBuilds:
+        builds = self
+
+        def load(module: Any, device: Any, block_dim: Any = None, *args: Any, **kwargs: Any):
+            tid = threading.get_ident()
+            if tid == builds._dry_thread and sys._getframe(1).f_code.co_name == "launch":
+                key = (id(module), str(device), block_dim)
+                if key not in builds._seen:
+                    builds._seen.add(key)
+                    builds.recorded.append((module, device, block_dim))
+                return None
+            built = builds._pending.get(id(module))
+            if built is not None and not built.is_set():
+                t = time.monotonic()
+                built.wait(WAIT_LIMIT_S)
+                with builds._lock:
+                    builds.waits += 1
+                    builds.waited_s += time.monotonic() - t
+            return builds._orig(module, device, block_dim, *args, **kwargs)
+
+        self._cls.load = load
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self._cls.load = self._orig
+        for event in self._pending.values():
+            event.set()
+
+    # --- the two phases ---------------------------------------------------------------------
+    def dry_run(self, fn: Callable[[], Any]) -> int:
+        """Call ``fn`` with this thread's launches skipped and recorded; the number recorded.
+        From its end, other threads' loads of a recorded module wait for :meth:`build` (or
+        the end of the ``with`` block)."""
+        self._dry_thread = threading.get_ident()
+        try:
+            fn()
+        finally:
+            self._dry_thread = None
+        for module, _, _ in self.recorded:
+            self._pending.setdefault(id(module), threading.Event())
+        return len(self.recorded)
+
+    def build(self, workers: int) -> None:
+        """Build every recorded module on ``workers`` threads; errors are kept, not raised
+        (the module then builds, or fails, at its launch as it would have anyway)."""
+        by_module: dict[int, list[tuple[Any, Any, Any]]] = {}
+        for item in self.recorded:
+            by_module.setdefault(id(item[0]), []).append(item)
+        t = time.monotonic()
+
+        def one(items: list[tuple[Any, Any, Any]]) -> None:
+            try:
+                for module, device, block_dim in items:
+                    self._orig(module, device, block_dim)
+            except Exception as exc:  # noqa: BLE001 - reported; the launch retries it
+                with self._lock:
+                    self.errors.append(f"{getattr(items[0][0], 'name', '?')}: {exc}")
+            finally:
+                self._pending[id(items[0][0])].set()
+
+        with ThreadPoolExecutor(max_workers=max(1, workers), thread_name_prefix="warp-build") as ex:
+            list(ex.map(one, by_module.values()))
+        self.build_s = time.monotonic() - t
+
+    @property
+    def modules(self) -> int:
+        return len({id(m) for m, _, _ in self.recorded})
