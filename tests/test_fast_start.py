@@ -55,6 +55,9 @@ def test_the_warmup_steps_one_world_of_the_model_with_mujoco_warp():
     assert "built in the background" in w.describe()
     summary = w.summary()
     assert summary["modules_found"] > 20 and summary["build_errors"] == []
+    one_step = WarpWarmup(m, sizes, print, device="cpu", mode="step").start()
+    one_step.join(timeout=600)
+    assert one_step.error is None and "(one step)" in one_step.describe()
     broken = WarpWarmup(m, sizes, print, device="no-such-device").start()
     broken.join(timeout=60)
     assert broken.error and "failed" in broken.describe()  # reported, not raised
@@ -180,3 +183,22 @@ def test_build_workers_reads_the_environment_and_refuses_nonsense(monkeypatch):
         build_workers()
     monkeypatch.delenv("SCORPION_MJX_WARP_BUILD_WORKERS")
     assert build_workers() >= 2
+
+
+def test_warmup_mode_is_read_checked_and_off_means_none(monkeypatch):
+    from scorpion_mjx.envs import warp_warmup
+
+    class WarpPhysics:
+        impl = "warp"
+
+    monkeypatch.delenv("SCORPION_MJX_WARP_WARMUP", raising=False)
+    assert warp_warmup.warmup_mode() == "parallel"
+    monkeypatch.setenv("SCORPION_MJX_WARP_WARMUP", "Step")
+    assert warp_warmup.warmup_mode() == "step"
+    monkeypatch.setenv("SCORPION_MJX_WARP_WARMUP", "off")
+    assert warp_warmup.start(WarpPhysics()) is None  # before Warp is even asked
+    monkeypatch.setenv("SCORPION_MJX_WARP_WARMUP", "fast")
+    with pytest.raises(ValueError, match="parallel, step, off"):
+        warp_warmup.start(WarpPhysics())
+    with pytest.raises(ValueError, match="'parallel' or 'step'"):
+        warp_warmup.WarpWarmup(None, {}, print, mode="off")

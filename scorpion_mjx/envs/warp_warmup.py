@@ -15,6 +15,9 @@ threads, and a load of one of them from the JAX program waits for the pool's bui
 whatever the dry run missed. The worlds are sized as the physics' (``nworld``, contact and row
 capacities), since MuJoCo Warp picks some kernels' launch shapes from the batch size.
 
+``SCORPION_MJX_WARP_WARMUP`` picks the mode: ``parallel`` (the default), ``step`` (the
+2026-12-17 version: one step in the thread, modules built as it reaches them) or ``off``.
+
 Nothing here changes what is simulated: the thread's worlds are a scratch copy.
 """
 
@@ -38,7 +41,11 @@ class WarpWarmup:
         log: Callable,
         device: str = "cuda:0",
         workers: int | None = None,
+        mode: str = "parallel",
     ) -> None:
+        if mode not in WARMUP_MODES or mode == "off":
+            raise ValueError(f"warm-up mode must be 'parallel' or 'step', got {mode!r}")
+        self.mode = mode
         self._mj_model = mj_model
         self._device = device
         self._sizes = dict(warp_sizes or {})
@@ -72,11 +79,12 @@ class WarpWarmup:
             with wp.ScopedDevice(self._device):
                 m = mjw.put_model(mj_model)
                 d = mjw.make_data(mj_model, **kw)
-                with ModuleBuilds(_warp_module_class()) as builds:
-                    self.builds = builds
-                    builds.dry_run(functools.partial(mjw.step, m, d))
-                    builds.build(self.workers)
-                    self.built_s = time.monotonic() - t0
+                if self.mode == "parallel":
+                    with ModuleBuilds(_warp_module_class()) as builds:
+                        self.builds = builds
+                        builds.dry_run(functools.partial(mjw.step, m, d))
+                        builds.build(self.workers)
+                        self.built_s = time.monotonic() - t0
                 mjw.step(m, d)
                 wp.synchronize_device(self._device)
             self.seconds = time.monotonic() - t0
@@ -90,6 +98,7 @@ class WarpWarmup:
         """What the warm-up did, for the run's timings.json."""
         b = self.builds
         return {
+            "mode": self.mode,
             "workers": self.workers,
             "modules_found": None if b is None else b.modules,
             "built_s": self.built_s,
@@ -107,6 +116,8 @@ class WarpWarmup:
         if self.seconds is None:
             return "MuJoCo Warp warm-up still running"
         b = self.builds
+        if b is None:
+            return f"MuJoCo Warp modules built in the background in {self.seconds:.1f}s (one step)"
         text = (
             f"MuJoCo Warp modules built in the background in {self.seconds:.1f}s: "
             f"{b.modules} found by a dry run, built on {self.workers} threads in "
@@ -115,6 +126,19 @@ class WarpWarmup:
         if b.errors:
             text += f"; {len(b.errors)} failed there (built at their launch): {b.errors[0]}"
         return text
+
+
+WARMUP_MODES = ("parallel", "step", "off")
+
+
+def warmup_mode() -> str:
+    """``SCORPION_MJX_WARP_WARMUP`` (default ``parallel``), checked."""
+    mode = os.environ.get("SCORPION_MJX_WARP_WARMUP", "parallel").strip().lower() or "parallel"
+    if mode not in WARMUP_MODES:
+        raise ValueError(
+            f"SCORPION_MJX_WARP_WARMUP must be one of {', '.join(WARMUP_MODES)}, got {mode!r}"
+        )
+    return mode
 
 
 def build_workers() -> int:
@@ -146,6 +170,9 @@ def start(physics: Any, log: Callable[[str], None] = print) -> WarpWarmup | None
     """Start warming up ``physics`` (an ``MjxPhysics`` on MuJoCo Warp on a CUDA device)."""
     if getattr(physics, "impl", None) != "warp":
         return None
+    mode = warmup_mode()
+    if mode == "off":
+        return None
     try:
         import warp as wp
 
@@ -155,4 +182,4 @@ def start(physics: Any, log: Callable[[str], None] = print) -> WarpWarmup | None
         return None
     sizes = dict(physics.warp_sizes or {})
     sizes["worlds"] = int(physics.warp_worlds)
-    return WarpWarmup(physics.mj_model, sizes, log).start()
+    return WarpWarmup(physics.mj_model, sizes, log, mode=mode).start()
