@@ -113,37 +113,45 @@ def test_module_builds_dry_run_records_launches_and_builds_each_module_once_in_p
         assert FakeModule.builds == [("queried", threading.get_ident())]
         assert [m.name for m, _, _ in builds.recorded] == [f"m{i}" for i in range(6)]
         assert builds.recorded[0][2] == 64
-        # another thread's launch is real in the dry run's absence
-        got = []
-        t = threading.Thread(target=lambda: got.append(launch(FakeModule("elsewhere"))))
-        t.start()
-        t.join()
-        assert got == ["exec:elsewhere"]
         builds.build(workers=3)
     assert FakeModule.__dict__["load"] is original  # the patch is gone
     built = [name for name, _ in FakeModule.builds if name.startswith("m")]
     assert sorted(built) == [f"m{i}" for i in range(6)]  # each once
     assert len({tid for name, tid in FakeModule.builds if name.startswith("m")}) > 1
     assert (("cuda:0", 64) in mods[0].execs) and builds.errors == []
-    assert launch(mods[0], 64) == "exec:m0" and len(FakeModule.builds) == 8  # nothing rebuilt
+    assert launch(mods[0], 64) == "exec:m0" and len(FakeModule.builds) == 7  # nothing rebuilt
+    got = []  # after the block, another thread's launch loads as plain Warp would
+    t = threading.Thread(target=lambda: got.append(launch(FakeModule("elsewhere"))))
+    t.start()
+    t.join()
+    assert got == ["exec:elsewhere"]
 
 
-def test_module_builds_make_another_threads_load_wait_instead_of_building_twice():
+def test_module_builds_hold_another_threads_loads_until_the_whole_build_is_done():
+    """Any module, not just its own: a rebuild under a captured CUDA graph breaks the graph."""
     from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
 
     FakeModule.builds = []
     mods = [FakeModule(f"w{i}") for i in range(4)]
+    unrelated = FakeModule("not-in-the-dry-run")
     results = []
     with ModuleBuilds(FakeModule) as builds:
         builds.dry_run(lambda: [launch(m) for m in mods])
-        pool = threading.Thread(target=builds.build, kwargs={"workers": 1})
-        pool.start()  # one worker, w0 first; the "JAX program" launches w3, queued last
-        results.append(launch(mods[3]))
-        pool.join()
-    assert results == ["exec:w3"]
+
+        def program():  # the JAX program: w3, then a module the dry run never saw
+            results.append(launch(mods[3]))
+            results.append((launch(unrelated), len(FakeModule.builds)))
+
+        t = threading.Thread(target=program)
+        t.start()
+        builds.build(workers=1)  # w0 first; the program launched w3, queued last
+        time.sleep(0.1)
+        assert t.is_alive() and results == []  # still held: the block has not ended
+    t.join(timeout=10)
+    assert results == ["exec:w3", ("exec:not-in-the-dry-run", 5)]
     names = [n for n, _ in FakeModule.builds]
-    assert sorted(names) == ["w0", "w1", "w2", "w3"]  # w3 built once, by the pool
-    assert builds.waits == 1 and builds.waited_s > 0.05
+    assert names[:4] == ["w0", "w1", "w2", "w3"] and names.count("w3") == 1  # by the pool, once
+    assert builds.waits == 1 and builds.waited_s > 0.2
 
 
 def test_module_builds_keep_a_failed_build_as_an_error_and_release_its_waiters():

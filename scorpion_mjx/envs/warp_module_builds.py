@@ -1,4 +1,4 @@
-"""Build the Warp modules a function launches in parallel, and let other threads wait for them.
+"""Build the Warp modules a function launches in parallel, with other threads' loads held.
 
 Warp builds a module (codegen, then NVRTC) when a kernel of it is first launched, so a MuJoCo
 Warp step from cold caches builds its ~40 CUDA modules one after another: ~26 s on one H100's
@@ -12,10 +12,15 @@ kernels while it runs (closures specialised to the model, the sizes and the opti
 ``wp.launch`` return without launching (Warp's own early return for a module that did not
 load), and records each ``(module, device, block_dim)`` asked for, in order. Loads made on the
 way for other reasons (an occupancy query that needs the binary) are real. It then builds the
-recorded modules in a thread pool, and while it does, a load of one of them from any other
-thread (the JAX program's first launch) waits for that build instead of building the same
-module a second time, as it did before (the earlier warm-up thread and the main thread built 26
-of the same modules each, 2026-12-22 logs).
+recorded modules in a thread pool.
+
+While it works, a load from any other thread (the JAX program's first MuJoCo Warp call) waits
+until the pool is done, then loads as it would have. It waits for all of it, not just for its
+own module: a module rebuilt under a CUDA graph the JAX program has captured (a generic
+kernel's new overload changes the module's hash) unloads the old binary and breaks the graph
+("Graph creation error: invalid argument", one of three runs on one H100, 2026-12-22, when
+only the module's own build was awaited). Once the pool is done the program is the only
+thread that touches Warp.
 
 The patch of ``Module.load`` is installed for the warm-up only and removed after it; it never
 changes what a launch computes: a thread other than the dry run's gets the original load, at
@@ -45,11 +50,12 @@ class ModuleBuilds:
     def __init__(self, module_cls: Any) -> None:
         self._cls = module_cls
         self._orig = module_cls.__dict__["load"]
+        self._owner: int | None = None
         self._dry_thread: int | None = None
         self._seen: set[tuple[int, str, Any]] = set()
         #: ``(module, device, block_dim)`` the dry run's launches asked for, first-asked order.
         self.recorded: list[tuple[Any, Any, Any]] = []
-        self._pending: dict[int, threading.Event] = {}
+        self._done = threading.Event()
         self.errors: list[str] = []
         self.build_s: float | None = None
         self.waits = 0
@@ -59,6 +65,7 @@ class ModuleBuilds:
     # --- the patch --------------------------------------------------------------------------
     def __enter__(self) -> ModuleBuilds:
         builds = self
+        self._owner = threading.get_ident()
 
         def load(module: Any, device: Any, block_dim: Any = None, *args: Any, **kwargs: Any):
             tid = threading.get_ident()
@@ -68,10 +75,9 @@ class ModuleBuilds:
                     builds._seen.add(key)
                     builds.recorded.append((module, device, block_dim))
                 return None
-            built = builds._pending.get(id(module))
-            if built is not None and not built.is_set():
+            if tid != builds._owner and not builds._done.is_set():
                 t = time.monotonic()
-                built.wait(WAIT_LIMIT_S)
+                builds._done.wait(WAIT_LIMIT_S)
                 with builds._lock:
                     builds.waits += 1
                     builds.waited_s += time.monotonic() - t
@@ -82,26 +88,22 @@ class ModuleBuilds:
 
     def __exit__(self, *exc: Any) -> None:
         self._cls.load = self._orig
-        for event in self._pending.values():
-            event.set()
+        self._done.set()
 
     # --- the two phases ---------------------------------------------------------------------
     def dry_run(self, fn: Callable[[], Any]) -> int:
-        """Call ``fn`` with this thread's launches skipped and recorded; the number recorded.
-        From its end, other threads' loads of a recorded module wait for :meth:`build` (or
-        the end of the ``with`` block)."""
+        """Call ``fn`` with this thread's launches skipped and recorded; the number recorded."""
         self._dry_thread = threading.get_ident()
         try:
             fn()
         finally:
             self._dry_thread = None
-        for module, _, _ in self.recorded:
-            self._pending.setdefault(id(module), threading.Event())
         return len(self.recorded)
 
     def build(self, workers: int) -> None:
-        """Build every recorded module on ``workers`` threads; errors are kept, not raised
-        (the module then builds, or fails, at its launch as it would have anyway)."""
+        """Build every recorded module on ``workers`` threads, in the order first asked for;
+        errors are kept, not raised (the module then builds, or fails, at its launch as it
+        would have anyway)."""
         by_module: dict[int, list[tuple[Any, Any, Any]]] = {}
         for item in self.recorded:
             by_module.setdefault(id(item[0]), []).append(item)
@@ -114,8 +116,6 @@ class ModuleBuilds:
             except Exception as exc:  # noqa: BLE001 - reported; the launch retries it
                 with self._lock:
                     self.errors.append(f"{getattr(items[0][0], 'name', '?')}: {exc}")
-            finally:
-                self._pending[id(items[0][0])].set()
 
         with ThreadPoolExecutor(max_workers=max(1, workers), thread_name_prefix="warp-build") as ex:
             list(ex.map(one, by_module.values()))

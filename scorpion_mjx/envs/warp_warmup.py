@@ -10,13 +10,16 @@ A first version (2026-12-17) stepped one world in the thread, so the modules wer
 a time, in the order the JAX program builds them too: on one H100 (2026-12-22) the thread and
 the main thread each built the same 26 modules, ~26 s of serial work on the critical path
 either way. Now the thread finds the step's modules in a dry run and builds them on a pool of
-threads, and a load of one of them from the JAX program waits for the pool's build
-(:mod:`scorpion_mjx.envs.warp_module_builds`); then it steps the worlds once, which builds
-whatever the dry run missed. The worlds are sized as the physics' (``nworld``, contact and row
-capacities), since MuJoCo Warp picks some kernels' launch shapes from the batch size.
+threads, and the JAX program's first MuJoCo Warp load waits for the pool
+(:mod:`scorpion_mjx.envs.warp_module_builds`); a module the dry run missed builds at its first
+launch, in the main thread, as before. The thread launches nothing and frees its scratch
+worlds before the program may go on, so no Warp work of its overlaps the program's CUDA
+graphs. The worlds are sized as the physics' (``nworld``, contact and row capacities), since
+MuJoCo Warp picks some kernels' launch shapes from the batch size.
 
 ``SCORPION_MJX_WARP_WARMUP`` picks the mode: ``parallel`` (the default), ``step`` (the
-2026-12-17 version: one step in the thread, modules built as it reaches them) or ``off``.
+2026-12-17 version: one step of one world in the thread, modules built as it reaches them,
+while the program builds them too) or ``off``.
 
 Nothing here changes what is simulated: the thread's worlds are a scratch copy.
 """
@@ -72,24 +75,36 @@ class WarpWarmup:
             from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
 
             mj_model = warp_ready_model(self._mj_model)
-            kw: dict[str, int] = {"nworld": max(1, int(self._sizes.get("worlds", 1)))}
-            for name in ("naconmax", "njmax"):
-                if self._sizes.get(name):
-                    kw[name] = int(self._sizes[name])
-            with wp.ScopedDevice(self._device):
-                m = mjw.put_model(mj_model)
-                d = mjw.make_data(mj_model, **kw)
-                if self.mode == "parallel":
-                    with ModuleBuilds(_warp_module_class()) as builds:
-                        self.builds = builds
-                        builds.dry_run(functools.partial(mjw.step, m, d))
-                        builds.build(self.workers)
-                        self.built_s = time.monotonic() - t0
-                mjw.step(m, d)
-                wp.synchronize_device(self._device)
+            if self.mode == "step":
+                self._one_step(wp, mjw, mj_model)
+            else:
+                kw: dict[str, int] = {"nworld": max(1, int(self._sizes.get("worlds", 1)))}
+                for name in ("naconmax", "njmax"):
+                    if self._sizes.get(name):
+                        kw[name] = int(self._sizes[name])
+                with wp.ScopedDevice(self._device), ModuleBuilds(_warp_module_class()) as builds:
+                    self.builds = builds
+                    scratch = [mjw.put_model(mj_model), mjw.make_data(mj_model, **kw)]
+                    builds.dry_run(functools.partial(mjw.step, *scratch))
+                    builds.build(self.workers)
+                    scratch.clear()  # freed while the program still waits
+                self.built_s = time.monotonic() - t0
             self.seconds = time.monotonic() - t0
         except Exception as exc:  # noqa: BLE001 - a failed warm-up only loses its head start
             self.error = f"{type(exc).__name__}: {exc}"
+
+    def _one_step(self, wp: Any, mjw: Any, mj_model: Any) -> None:
+        """The 2026-12-17 warm-up: step one world, building modules as the step reaches them."""
+        per_world = max(
+            1, (self._sizes.get("naconmax") or 1) // max(1, self._sizes.get("worlds", 1))
+        )
+        with wp.ScopedDevice(self._device):
+            m = mjw.put_model(mj_model)
+            kw: dict[str, int] = {"nworld": 1, "naconmax": per_world}
+            if self._sizes.get("njmax"):
+                kw["njmax"] = int(self._sizes["njmax"])
+            mjw.step(m, mjw.make_data(mj_model, **kw))
+            wp.synchronize_device(self._device)
 
     def join(self, timeout: float | None = None) -> None:
         self._thread.join(timeout)
