@@ -113,7 +113,12 @@ def test_module_builds_dry_run_records_launches_and_builds_each_module_once_in_p
         assert FakeModule.builds == [("queried", threading.get_ident())]
         assert [m.name for m, _, _ in builds.recorded] == [f"m{i}" for i in range(6)]
         assert builds.recorded[0][2] == 64
+        builds.add(mods[2], "cuda:0", None)  # already recorded: no second entry
+        builds.add(extra := FakeModule("added"), "cuda:0", 128)
+        assert builds.modules == 7 and builds.recorded[-1] == (extra, "cuda:0", 128)
         builds.build(workers=3)
+    assert ("cuda:0", 128) in extra.execs
+    FakeModule.builds = [b for b in FakeModule.builds if b[0] != "added"]
     assert FakeModule.__dict__["load"] is original  # the patch is gone
     built = [name for name, _ in FakeModule.builds if name.startswith("m")]
     assert sorted(built) == [f"m{i}" for i in range(6)]  # each once
@@ -210,3 +215,30 @@ def test_warmup_mode_is_read_checked_and_off_means_none(monkeypatch):
         warp_warmup.start(WarpPhysics())
     with pytest.raises(ValueError, match="'parallel' or 'step'"):
         warp_warmup.WarpWarmup(None, {}, print, mode="off")
+
+
+def test_scalar_options_keep_the_plain_numbers_the_warp_kernels_are_specialised_to():
+    """The physics narrows warn_overflow on its MJX model; the warm-up's model must match it or
+    it builds a solver kernel the program never uses (seen on one H100, 2026-12-22)."""
+    import dataclasses
+    import enum
+
+    import numpy as np
+
+    from scorpion_mjx.envs.warp_warmup import scalar_options
+
+    class Mode(enum.IntEnum):
+        A = 1
+
+    @dataclasses.dataclass
+    class Opt:
+        warn_overflow: int = 6655
+        run_qacc_smooth: bool = True
+        iterations: np.int32 = dataclasses.field(default_factory=lambda: np.int32(6))
+        graph_mode: Mode = Mode.A
+        tolerance: np.ndarray = dataclasses.field(default_factory=lambda: np.ones(1))
+
+    out = scalar_options(Opt())
+    assert out == {"warn_overflow": 6655, "run_qacc_smooth": True, "iterations": 6}
+    assert type(out["iterations"]) is int
+    assert scalar_options(None) == {} and scalar_options(object()) == {}

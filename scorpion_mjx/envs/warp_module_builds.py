@@ -100,6 +100,13 @@ class ModuleBuilds:
             self._dry_thread = None
         return len(self.recorded)
 
+    def add(self, module: Any, device: Any, block_dim: Any = None) -> None:
+        """Build ``module`` too (one a launch the dry run cannot see will load)."""
+        key = (id(module), str(device), block_dim)
+        if key not in self._seen:
+            self._seen.add(key)
+            self.recorded.append((module, device, block_dim))
+
     def build(self, workers: int) -> None:
         """Build every recorded module on ``workers`` threads, in the order first asked for;
         errors are kept, not raised (the module then builds, or fails, at its launch as it

@@ -45,6 +45,7 @@ class WarpWarmup:
         device: str = "cuda:0",
         workers: int | None = None,
         mode: str = "parallel",
+        options: dict[str, Any] | None = None,
     ) -> None:
         if mode not in WARMUP_MODES or mode == "off":
             raise ValueError(f"warm-up mode must be 'parallel' or 'step', got {mode!r}")
@@ -52,6 +53,7 @@ class WarpWarmup:
         self._mj_model = mj_model
         self._device = device
         self._sizes = dict(warp_sizes or {})
+        self._options = dict(options or {})
         self._log = log
         self.workers = build_workers() if workers is None else max(1, int(workers))
         self.seconds: float | None = None
@@ -84,14 +86,28 @@ class WarpWarmup:
                         kw[name] = int(self._sizes[name])
                 with wp.ScopedDevice(self._device), ModuleBuilds(_warp_module_class()) as builds:
                     self.builds = builds
-                    scratch = [mjw.put_model(mj_model), mjw.make_data(mj_model, **kw)]
+                    scratch = [self._put_model(mjw, mj_model), mjw.make_data(mj_model, **kw)]
                     builds.dry_run(functools.partial(mjw.step, *scratch))
+                    ffi = _ffi_module(wp)
+                    if ffi is not None:  # MJX's own kernels, loaded at its first Warp call
+                        device = wp.get_device(self._device)
+                        builds.add(ffi, device, _resolve_block_dim(device))
                     builds.build(self.workers)
                     scratch.clear()  # freed while the program still waits
                 self.built_s = time.monotonic() - t0
             self.seconds = time.monotonic() - t0
         except Exception as exc:  # noqa: BLE001 - a failed warm-up only loses its head start
             self.error = f"{type(exc).__name__}: {exc}"
+
+    def _put_model(self, mjw: Any, mj_model: Any) -> Any:
+        """MuJoCo Warp's model with the physics' own scalar options: MuJoCo Warp specialises
+        kernels to them (the solver's to ``warn_overflow``, which the physics narrows)."""
+        m = mjw.put_model(mj_model)
+        for name, value in self._options.items():
+            old = getattr(m.opt, name, None)
+            if type(old) in (bool, int, float):
+                setattr(m.opt, name, type(old)(value))
+        return m
 
     def _one_step(self, wp: Any, mjw: Any, mj_model: Any) -> None:
         """The 2026-12-17 warm-up: step one world, building modules as the step reaches them."""
@@ -170,6 +186,23 @@ def build_workers() -> int:
     return max(2, (os.cpu_count() or 2) - 2)
 
 
+def _ffi_module(wp: Any) -> Any:
+    """The Warp module of MJX's FFI glue (None where this MJX has none)."""
+    try:
+        import mujoco.mjx.warp.ffi  # noqa: F401 - registers its kernels with Warp
+
+        return wp.get_module("mujoco.mjx.warp.ffi")
+    except Exception:  # noqa: BLE001 - only a head start is lost
+        return None
+
+
+def _resolve_block_dim(device: Any) -> Any:
+    """The block size Warp's JAX FFI loads its module with (its default for the device)."""
+    from warp._src.context import _resolve_launch_block_dim
+
+    return _resolve_launch_block_dim(device, None)
+
+
 def _warp_module_class() -> Any:
     """Warp's ``Module``, whose loader :class:`ModuleBuilds` patches; checked, so a Warp that
     moved it fails the warm-up with a message instead of patching the wrong thing."""
@@ -197,4 +230,25 @@ def start(physics: Any, log: Callable[[str], None] = print) -> WarpWarmup | None
         return None
     sizes = dict(physics.warp_sizes or {})
     sizes["worlds"] = int(physics.warp_worlds)
-    return WarpWarmup(physics.mj_model, sizes, log, mode=mode).start()
+    options = scalar_options(
+        getattr(getattr(getattr(physics, "model", None), "opt", None), "_impl", None)
+    )
+    return WarpWarmup(physics.mj_model, sizes, log, mode=mode, options=options).start()
+
+
+def scalar_options(opt_impl: Any) -> dict[str, Any]:
+    """The plain-number fields of an MJX model's MuJoCo Warp options (``model.opt._impl``)."""
+    import dataclasses
+
+    import numpy as np
+
+    if opt_impl is None or not dataclasses.is_dataclass(opt_impl):
+        return {}
+    out = {}
+    for f in dataclasses.fields(opt_impl):
+        value = getattr(opt_impl, f.name)
+        if isinstance(value, bool | int | float | np.integer | np.floating) and not hasattr(
+            value, "name"
+        ):
+            out[f.name] = value.item() if isinstance(value, np.generic) else value
+    return out
