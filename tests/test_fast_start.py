@@ -124,6 +124,8 @@ def test_module_builds_dry_run_records_launches_and_builds_each_module_once_in_p
     assert sorted(built) == [f"m{i}" for i in range(6)]  # each once
     assert len({tid for name, tid in FakeModule.builds if name.startswith("m")}) > 1
     assert (("cuda:0", 64) in mods[0].execs) and builds.errors == []
+    assert sorted(n for n, _ in builds.built if n.startswith("m")) == [f"m{i}" for i in range(6)]
+    assert all(t >= 0.04 for _, t in builds.built)  # each fake build sleeps 0.05 s
     assert launch(mods[0], 64) == "exec:m0" and len(FakeModule.builds) == 7  # nothing rebuilt
     got = []  # after the block, another thread's launch loads as plain Warp would
     t = threading.Thread(target=lambda: got.append(launch(FakeModule("elsewhere"))))

@@ -57,6 +57,8 @@ class ModuleBuilds:
         self.recorded: list[tuple[Any, Any, Any]] = []
         self._done = threading.Event()
         self.errors: list[str] = []
+        #: ``(module name, seconds)`` of each module the pool loaded, in finishing order.
+        self.built: list[tuple[str, float]] = []
         self.build_s: float | None = None
         self.waits = 0
         self.waited_s = 0.0
@@ -119,7 +121,10 @@ class ModuleBuilds:
         def one(items: list[tuple[Any, Any, Any]]) -> None:
             try:
                 for module, device, block_dim in items:
+                    t_one = time.monotonic()
                     self._orig(module, device, block_dim)
+                    with self._lock:
+                        self.built.append((getattr(module, "name", "?"), time.monotonic() - t_one))
             except Exception as exc:  # noqa: BLE001 - reported; the launch retries it
                 with self._lock:
                     self.errors.append(f"{getattr(items[0][0], 'name', '?')}: {exc}")

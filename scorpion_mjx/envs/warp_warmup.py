@@ -132,6 +132,9 @@ class WarpWarmup:
             "mode": self.mode,
             "workers": self.workers,
             "modules_found": None if b is None else b.modules,
+            # the pool's own timings: its first lines print before the run's compile log
+            # starts reading Warp's output, so compile_log.json lists only the later ones
+            "modules_built": None if b is None else [[n, round(t, 3)] for n, t in b.built],
             "built_s": self.built_s,
             "build_s": None if b is None else b.build_s,
             "seconds": self.seconds,
