@@ -544,6 +544,54 @@ def test_warp_capacities_bound_each_colliding_pair():
     assert warp_capacities(m) == (11, 33)
 
 
+def test_warp_sizes_on_a_heightfield_count_four_contacts_and_one_ccd_row_per_pair():
+    """MuJoCo Warp's heightfield kernel writes at most 4 contacts for a geom, and with a
+    heightfield it sizes its CCD scratch (~5 kB a row) by naccdmax: counting 50 contacts per
+    heightfield pair and leaving naccdmax at naconmax asked an H100 for 3.3 GB of scratch at
+    1,024 envs on rough ground (2026-12-22)."""
+    import mujoco
+
+    from scorpion_mjx.envs.physics_mjx import warp_buffer_sizes, warp_capacities, warp_ccd_rows
+
+    xml = """<mujoco><asset><hfield name="h" nrow="5" ncol="5" size="1 1 .02 .05"/></asset>
+      <worldbody>
+      <geom name="floor" type="plane" size="1 1 .1" pos="0 0 -.1" contype="1" conaffinity="0"/>
+      <geom name="ground" type="hfield" hfield="h" contype="1" conaffinity="0"/>
+      <body pos="0 0 1"><freejoint/>
+        <geom type="box" size=".1 .1 .1" contype="0" conaffinity="1"/>
+        <geom type="sphere" size=".05" pos=".2 0 0" contype="0" conaffinity="1"/>
+      </body>
+    </worldbody></mujoco>"""
+    m = mujoco.MjModel.from_xml_string(xml)
+    # floor-box 8 + floor-sphere 1; heightfield-box 4 + heightfield-sphere 4
+    assert warp_capacities(m)[0] == 17
+    assert warp_ccd_rows(m) == 2  # the two heightfield pairs; plane pairs are primitive
+    sizes = warp_buffer_sizes(m, worlds=1024)
+    assert sizes == {"naconmax": 17 * 1024, "njmax": warp_capacities(m)[1], "naccdmax": 2048}
+    assert warp_buffer_sizes(m, 8, naconmax=5, njmax=7) == {
+        "naconmax": 5,
+        "njmax": 7,
+        "naccdmax": 16,
+    }
+
+
+def test_warp_sizes_of_the_committed_scene_and_its_rough_variant(model_path):
+    """The flat scene has no heightfield (no naccdmax: Warp bounds that scratch itself); the
+    rough-ground variant adds the robot's twelve colliding geoms on the heightfield."""
+    import mujoco
+
+    from scorpion_mjx import scenarios as sc
+    from scorpion_mjx.envs.physics_mjx import warp_buffer_sizes, warp_capacities, warp_ccd_rows
+
+    flat = mujoco.MjModel.from_xml_path(str(model_path))
+    assert warp_ccd_rows(flat) is None and "naccdmax" not in warp_buffer_sizes(flat, 4)
+    assert warp_capacities(flat)[0] == 19
+    rough = sc.load_mj_model(model_path, sc.Rough(height_cm=2.0, seed=1))
+    assert warp_capacities(rough)[0] == 19 + 12 * 4  # was 19 + 12 * 50 = 619
+    assert warp_ccd_rows(rough) == 12
+    assert warp_buffer_sizes(rough, 1024)["naccdmax"] == 12 * 1024
+
+
 def test_unrolled_substep_scan_simulates_the_same_steps(model_path):
     """``substep_unroll`` only changes how the substep loop is compiled, not what it computes:
     one control step with the scan unrolled by 3 (5 iterations of 3 substeps) lands where the

@@ -264,7 +264,7 @@ def run_mjx(
     import jax.numpy as jnp
     from mujoco import mjx
 
-    from scorpion_mjx.envs.physics_mjx import warp_capacities, warp_ready_model
+    from scorpion_mjx.envs.physics_mjx import warp_buffer_sizes, warp_ready_model
 
     cfg = task.TaskConfig()
     base = base_model(model_path, terrain)
@@ -286,8 +286,7 @@ def run_mjx(
         from scorpion_mjx.envs.physics_mjx import _quiet_iteration_limit
 
         model = _quiet_iteration_limit(model)
-        ncon, rows = warp_capacities(mj)
-        data0 = mjx.make_data(mj, impl="warp", naconmax=ncon * num_envs, njmax=rows)
+        data0 = mjx.make_data(mj, impl="warp", **warp_buffer_sizes(mj, num_envs))
     else:
         data0 = mjx.make_data(model, impl=impl)
     site_a, site_b = jnp.asarray(lay.site_a), jnp.asarray(lay.site_b)

@@ -34,8 +34,72 @@ _PAIR_CONTACTS: dict[tuple[int, int], int] = {
         (_G.mjGEOM_CAPSULE, _G.mjGEOM_CAPSULE, 2),
     )
 }
+#: The pairs above go through MuJoCo Warp's primitive narrowphase; every other type pair
+#: through its convex (GJK / EPA) or heightfield path, which takes a CCD scratch row per pair.
+_PRIMITIVE_PAIRS = frozenset(_PAIR_CONTACTS)
+#: A heightfield pair: MuJoCo Warp's heightfield kernel writes at most 4 contacts for a geom
+#: (the deepest, then three spread over the prisms it found in contact;
+#: ``collision_convex.ccd_hfield_kernel``, mujoco-mjx 4.2.0), not mjMAXCONPAIR.
+_HFIELD_PAIR_CONTACTS = 4
+_PAIR_CONTACTS.update(
+    {
+        tuple(sorted((int(_G.mjGEOM_HFIELD), int(t)))): _HFIELD_PAIR_CONTACTS
+        for t in (
+            _G.mjGEOM_SPHERE,
+            _G.mjGEOM_CAPSULE,
+            _G.mjGEOM_ELLIPSOID,
+            _G.mjGEOM_CYLINDER,
+            _G.mjGEOM_BOX,
+            _G.mjGEOM_MESH,
+        )
+    }
+)
 #: Any other type pair (meshes, cylinders, box-box ...): C MuJoCo's per-pair cap, mjMAXCONPAIR.
 _OTHER_PAIR_CONTACTS = 50
+
+
+def _colliding_pairs(m: mujoco.MjModel) -> list[tuple[int, int]]:
+    """Every geom pair the contype/conaffinity bits let collide, and every explicit ``<pair>``."""
+    contype, conaff = m.geom_contype.astype(np.int64), m.geom_conaffinity.astype(np.int64)
+    can = (contype[:, None] & conaff[None, :]) | (conaff[:, None] & contype[None, :])
+    same_body = m.geom_bodyid[:, None] == m.geom_bodyid[None, :]
+    i, j = np.nonzero(np.triu((can != 0) & ~same_body, k=1))
+    pairs = list(zip(i.tolist(), j.tolist(), strict=True))
+    pairs += [(int(a), int(b)) for a, b in zip(m.pair_geom1, m.pair_geom2, strict=True)]
+    return pairs
+
+
+def _type_pair(m: mujoco.MjModel, a: int, b: int) -> tuple[int, int]:
+    return tuple(sorted((int(m.geom_type[a]), int(m.geom_type[b]))))
+
+
+def warp_ccd_rows(m: mujoco.MjModel) -> int | None:
+    """CCD scratch rows one world can need in MuJoCo Warp, where the model has a heightfield;
+    None without one (Warp then bounds that scratch itself).
+
+    With a heightfield, Warp sizes its GJK / EPA scratch by ``naccdmax`` (default: naconmax)
+    at ~5 kB a row: on rough ground, 1,024 envs' scratch was 3.3 GB, 4,096 envs' 13 GB, and
+    both failed to allocate on one H100 (2026-12-22). A pair outside the primitive
+    narrowphase takes at most one row per step, so the pairs are the bound.
+    """
+    if not m.nhfield:
+        return None
+    rows = sum(1 for a, b in _colliding_pairs(m) if _type_pair(m, a, b) not in _PRIMITIVE_PAIRS)
+    return max(rows, 1)
+
+
+def warp_buffer_sizes(
+    m: mujoco.MjModel, worlds: int, naconmax: int | None = None, njmax: int | None = None
+) -> dict[str, int]:
+    """``mjx.make_data`` sizes for ``worlds`` worlds of ``m`` on MuJoCo Warp: contacts for the
+    batch, constraint rows per world (:func:`warp_capacities`), CCD rows for the batch where
+    the model has a heightfield (:func:`warp_ccd_rows`)."""
+    ncon, rows = warp_capacities(m)
+    sizes = {"naconmax": naconmax or ncon * worlds, "njmax": njmax or rows}
+    ccd = warp_ccd_rows(m)
+    if ccd is not None:
+        sizes["naccdmax"] = ccd * worlds
+    return sizes
 
 
 def warp_capacities(m: mujoco.MjModel) -> tuple[int, int]:
@@ -43,23 +107,18 @@ def warp_capacities(m: mujoco.MjModel) -> tuple[int, int]:
 
     Contacts: over every geom pair the contype/conaffinity bits let collide (and every explicit
     ``<pair>``), the most contacts Warp writes for that pair's types (``_PAIR_CONTACTS``).
-    The scorpion: eleven spheres and one box on the floor, 11 x 1 + 8 = 19. An upper bound,
+    The scorpion: eleven spheres and one box on the floor, 11 x 1 + 8 = 19; on rough ground
+    the same twelve on the heightfield too, 12 x 4 more (50 each before 2026-12-22: 619 per
+    world, which sized Warp's CCD scratch past an H100 at 1,024 envs). An upper bound,
     not a guess: Warp skips contacts beyond its buffer (with a warning), which would change
     the physics; the same buffer holds the broadphase's candidate pairs, at least one slot
     each. Rows: 3 per ``connect``, 6 per other equality, per contact 2 (condim - 1) for
     pyramidal cones (condim for elliptic; 1 for condim 1), 1 per limited joint, 1 per dof
     with friction loss. Fewer slots are less memory and fewer idle GPU threads per kernel.
     """
-    contype, conaff = m.geom_contype.astype(np.int64), m.geom_conaffinity.astype(np.int64)
-    can = (contype[:, None] & conaff[None, :]) | (conaff[:, None] & contype[None, :])
-    same_body = m.geom_bodyid[:, None] == m.geom_bodyid[None, :]
-    i, j = np.nonzero(np.triu((can != 0) & ~same_body, k=1))
-    pairs = list(zip(i.tolist(), j.tolist(), strict=True))
-    pairs += [(int(a), int(b)) for a, b in zip(m.pair_geom1, m.pair_geom2, strict=True)]
-    types = m.geom_type
     ncon = sum(
-        _PAIR_CONTACTS.get(tuple(sorted((int(types[a]), int(types[b])))), _OTHER_PAIR_CONTACTS)
-        for a, b in pairs
+        _PAIR_CONTACTS.get(_type_pair(m, a, b), _OTHER_PAIR_CONTACTS)
+        for a, b in _colliding_pairs(m)
     )
     ncon = max(ncon, 1)
     condim = int(max(m.geom_condim.max(initial=1), m.pair_dim.max(initial=1)))
@@ -170,8 +229,7 @@ class MjxPhysics:
         self.model = mjx.put_model(mj_model, impl=impl)
         if impl == "warp":
             self.model = _quiet_iteration_limit(self.model)
-            ncon, rows = warp_capacities(mj_model)
-            self.warp_sizes = {"naconmax": naconmax or ncon * worlds, "njmax": njmax or rows}
+            self.warp_sizes = warp_buffer_sizes(mj_model, worlds, naconmax, njmax)
             self._data0 = mjx.make_data(mj_model, impl="warp", **self.warp_sizes)
         else:
             self._data0 = mjx.make_data(self.model, impl=impl)

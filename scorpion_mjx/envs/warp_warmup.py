@@ -81,7 +81,7 @@ class WarpWarmup:
                 self._one_step(wp, mjw, mj_model)
             else:
                 kw: dict[str, int] = {"nworld": max(1, int(self._sizes.get("worlds", 1)))}
-                for name in ("naconmax", "njmax"):
+                for name in ("naconmax", "njmax", "naccdmax"):
                     if self._sizes.get(name):
                         kw[name] = int(self._sizes[name])
                 with wp.ScopedDevice(self._device), ModuleBuilds(_warp_module_class()) as builds:
