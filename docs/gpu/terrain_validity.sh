@@ -2,7 +2,9 @@
 # Device call: physics validity on uneven ground on the GPU (NaN, bad acceleration, loop gap
 # >= 1 mm under random actions over the randomization range, 5 rad/s), 1,048,576 env steps
 # each. MuJoCo Warp at 1,024 envs: at 4,096 its heightfield collision asked for 5.3 GB more
-# than an H100 had left (2026-12-22).
+# than an H100 had left (2026-12-22 morning), and at 1,024 for 203 MB more (afternoon): its CCD
+# scratch was sized by 619 contact slots a world; since then by 12 CCD rows and 67 contacts
+# (physics_mjx.warp_buffer_sizes; docs/physics_validity.md), 0.09 GB at 1,024 envs.
 # Where it stands (2026-12-22, docs/physics_validity.md): with the floor plane under the
 # heightfield patch, MuJoCo Warp on rough ground still had 5 env steps with a loop gap >= 1 mm
 # (max 3.75 mm, one H200) and heightfield-collision overflows. This call names the worlds of
