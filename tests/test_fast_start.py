@@ -161,6 +161,28 @@ def test_module_builds_hold_another_threads_loads_until_the_whole_build_is_done(
     assert builds.waits == 1 and builds.waited_s > 0.2
 
 
+def test_a_stuck_pool_holds_the_program_once_then_never_again():
+    from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
+
+    mods = [FakeModule(f"s{i}") for i in range(3)]
+    got = []
+    with ModuleBuilds(FakeModule, wait_limit_s=0.2) as builds:
+        builds.dry_run(lambda: [launch(m) for m in mods])
+        # no build() call: the pool is "stuck"; the program's three launches go on
+
+        def program():
+            t = time.monotonic()
+            got.extend(launch(m) for m in mods)
+            got.append(time.monotonic() - t)
+
+        t = threading.Thread(target=program)
+        t.start()
+        t.join(timeout=10)
+        assert not t.is_alive()
+    assert got[:3] == ["exec:s0", "exec:s1", "exec:s2"]
+    assert builds.gave_up and builds.waits == 1 and 0.2 <= got[3] < 0.6
+
+
 def test_module_builds_keep_a_failed_build_as_an_error_and_release_its_waiters():
     from scorpion_mjx.envs.warp_module_builds import ModuleBuilds
 

@@ -36,8 +36,9 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-#: The longest another thread waits for a module the pool is building before building it itself.
-WAIT_LIMIT_S = 600.0
+#: The longest another thread waits for the pool; past it that thread, and every later load,
+#: goes on without waiting (a stuck warm-up costs this once, not once per module).
+WAIT_LIMIT_S = 300.0
 
 
 class ModuleBuilds:
@@ -47,8 +48,11 @@ class ModuleBuilds:
     (``with ModuleBuilds(cls) as builds: builds.dry_run(fn); builds.build(workers)``).
     """
 
-    def __init__(self, module_cls: Any) -> None:
+    def __init__(self, module_cls: Any, wait_limit_s: float = WAIT_LIMIT_S) -> None:
         self._cls = module_cls
+        self.wait_limit_s = float(wait_limit_s)
+        #: True once a load stopped waiting for a pool that had not finished in time.
+        self.gave_up = False
         self._orig = module_cls.__dict__["load"]
         self._owner: int | None = None
         self._dry_thread: int | None = None
@@ -77,9 +81,10 @@ class ModuleBuilds:
                     builds._seen.add(key)
                     builds.recorded.append((module, device, block_dim))
                 return None
-            if tid != builds._owner and not builds._done.is_set():
+            if tid != builds._owner and not builds._done.is_set() and not builds.gave_up:
                 t = time.monotonic()
-                builds._done.wait(WAIT_LIMIT_S)
+                if not builds._done.wait(builds.wait_limit_s):
+                    builds.gave_up = True
                 with builds._lock:
                     builds.waits += 1
                     builds.waited_s += time.monotonic() - t
