@@ -17,10 +17,10 @@ recorded modules in a thread pool.
 While it works, a load from any other thread (the JAX program's first MuJoCo Warp call) waits
 until the pool is done, then loads as it would have. It waits for all of it, not just for its
 own module: a module rebuilt under a CUDA graph the JAX program has captured (a generic
-kernel's new overload changes the module's hash) unloads the old binary and breaks the graph
-("Graph creation error: invalid argument", one of three runs on one H100, 2026-12-22, when
-only the module's own build was awaited). Once the pool is done the program is the only
-thread that touches Warp.
+kernel's new overload changes the module's hash) unloads the old binary, which breaks the
+graph. When only the module's own build was awaited, one of three runs on one H100
+(2026-12-22) failed with "Graph creation error: invalid argument", most likely so (not
+proven). Once the pool is done the program is the only thread that touches Warp.
 
 The patch of ``Module.load`` is installed for the warm-up only and removed after it; it never
 changes what a launch computes: a thread other than the dry run's gets the original load, at
