@@ -76,10 +76,7 @@ class ModuleBuilds:
         def load(module: Any, device: Any, block_dim: Any = None, *args: Any, **kwargs: Any):
             tid = threading.get_ident()
             if tid == builds._dry_thread and sys._getframe(1).f_code.co_name == "launch":
-                key = (id(module), str(device), block_dim)
-                if key not in builds._seen:
-                    builds._seen.add(key)
-                    builds.recorded.append((module, device, block_dim))
+                builds.add(module, device, block_dim)
                 return None
             if tid != builds._owner and not builds._done.is_set() and not builds.gave_up:
                 t = time.monotonic()
@@ -108,7 +105,8 @@ class ModuleBuilds:
         return len(self.recorded)
 
     def add(self, module: Any, device: Any, block_dim: Any = None) -> None:
-        """Build ``module`` too (one a launch the dry run cannot see will load)."""
+        """Record ``module`` for the build, once per (module, device, block_dim): what the dry
+        run's launches ask for, and any a launch it cannot see will load."""
         key = (id(module), str(device), block_dim)
         if key not in self._seen:
             self._seen.add(key)

@@ -57,7 +57,6 @@ class WarpWarmup:
         self._log = log
         self.workers = build_workers() if workers is None else max(1, int(workers))
         self.seconds: float | None = None
-        self.built_s: float | None = None
         self.error: str | None = None
         #: The parallel build (a ``ModuleBuilds``) once it ran.
         self.builds: Any = None
@@ -94,7 +93,6 @@ class WarpWarmup:
                         builds.add(ffi, device, _resolve_block_dim(device))
                     builds.build(self.workers)
                     scratch.clear()  # freed while the program still waits
-                self.built_s = time.monotonic() - t0
             self.seconds = time.monotonic() - t0
         except Exception as exc:  # noqa: BLE001 - a failed warm-up only loses its head start
             self.error = f"{type(exc).__name__}: {exc}"
@@ -135,7 +133,6 @@ class WarpWarmup:
             # the pool's own timings: its first lines print before the run's compile log
             # starts reading Warp's output, so compile_log.json lists only the later ones
             "modules_built": None if b is None else [[n, round(t, 3)] for n, t in b.built],
-            "built_s": self.built_s,
             "build_s": None if b is None else b.build_s,
             "seconds": self.seconds,
             "loads_waited": None if b is None else b.waits,
