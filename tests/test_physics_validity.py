@@ -219,3 +219,7 @@ def test_randomized_worlds_in_mjx(monkeypatch):
     event = rec["failures"][0]
     assert event["what"] == "gap" and event["gap_mm"] >= 0.05 and 0 <= event["env"] < 4
     assert any(label.startswith("friction(") for label in event["scenario"])
+    # where the robot was: upright at the home pose's height on the flat floor (no flip
+    # from 30 steps of random actions), and no overflow flags outside MuJoCo Warp
+    assert 0.03 < event["base_z_m"] < 0.2 and event["base_up_z"] > 0.5
+    assert "overflow" not in event

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Device call: PPO layouts for sample efficiency, three training seeds each, all side by side on
 # the one GPU (wall times shared: only env steps to the criterion count; the fast preset's own
-# wall time comes from fast_default.sh, run alone). Each run stops at the criterion.
+# wall time comes from fast_levers.sh, run alone). Each run stops at the criterion, checked as
+# fast_levers.sh checks it: the selection seed, then the confirm seeds (CONFIRM, default 4,5).
 # WORKERS (default 2): criterion-check processes per run (six runs share the host's 16 cores).
-# Usage: TOTAL=570 SETTINGS="u10 e8" bash docs/gpu/sample_sweep.sh   (carry .gpuwB)
+# The first run starts alone and the rest STAGGER s later (default 40), so that MuJoCo Warp's
+# modules are built once, into the kernel cache the others then load from, not by six
+# processes at once.
+# Usage: TOTAL=560 SETTINGS="kl bonus" bash docs/gpu/sample_sweep.sh   (carry .gpuwB)
 source docs/gpu/lib.sh
 declare -A ARGS=(
   [u10]="--unroll-length 10"                                   # twice the updates per env step
@@ -11,13 +15,21 @@ declare -A ARGS=(
   [n4k]="--num-envs 4096 --batch-size 128"                     # half the envs, same minibatches
   [lr3]="--learning-rate 3e-4"
   [kl]="--desired-kl 0.01"                                     # adaptive-KL learning rate (RSL-RL's)
+  [bonus]="--task reward_inside_bonus=0.02"                    # the robust presets' inside bonus
+  [base]=""                                                    # the fast preset as it is
 )
+CONFIRM=${CONFIRM-4,5}
 l=$(left); W=$(( l - 20 ))
-for k in ${SETTINGS:-u10 n4k}; do
+first=1
+for k in ${SETTINGS:-kl bonus}; do
   for s in 0 1 2; do
+    # shellcheck disable=SC2086  # ARGS[k] is a list of options
     timeout "$l" python train.py --seed "$s" --runs-root "$R/runs" --name "sweep-$k-s$s" ${ARGS[$k]} \
-      --criterion-workers "${WORKERS:-2}" --no-evaluate --max-wall-s "$W" > "$R/sweep-$k-s$s.log" 2>&1 &
+      --criterion-workers "${WORKERS:-2}" --criterion-confirm-seeds "$CONFIRM" --no-evaluate \
+      --max-wall-s "$W" > "$R/sweep-$k-s$s.log" 2>&1 &
+    log "started sweep-$k-s$s: ${ARGS[$k]}"
+    if [ "$first" = 1 ]; then first=0; sleep "${STAGGER:-40}"; l=$(left); W=$(( l - 20 )); fi
   done
 done
-while [ "$(jobs -r | wc -l)" -gt 0 ]; do sleep 20; pack; done
+while [ "$(jobs -r | wc -l)" -gt 1 ]; do sleep 20; pack; done
 log done; pack

@@ -51,6 +51,8 @@ GAP_LIMIT_M = 1e-3
 #: Largest terrain height (cm) drawn; the variant is compiled at this height.
 TERRAIN_MAX_CM = 3.0
 RATED_MOTOR_SPEED = 5.0
+#: Seconds between the MJX runs' progress lines (counts so far).
+PROGRESS_EVERY_S = 30.0
 
 
 def randomization(terrain: str = "none") -> tuple[sc.Uniform, ...]:
@@ -90,6 +92,7 @@ class Layout:
         self.home_qpos = d.qpos.copy()
         self.home_ctrl = d.ctrl.copy()
         base = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
+        self.base_body = int(base)
         self.qadr = int(m.jnt_qposadr[m.body_jntadr[base]])
         self.policy_ids = np.array(
             [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in task.POLICY_ACTUATORS]
@@ -133,6 +136,24 @@ class Layout:
         if self.held_ids.size:
             ctrl[:, self.held_ids] = self.cfg.claw_hold_angle
         return ctrl
+
+
+def pose_and_flags(state: Any, i: int, base_body: int, impl: str) -> dict[str, Any]:
+    """Where env ``i``'s robot is at an event, to tell events apart: the base's height (m) and
+    the z component of its up axis (< 0: turned over), and for MuJoCo Warp the overflow flags
+    its world has raised since the episode began (e.g. HFIELD: a geom met more heightfield
+    prisms than Warp collects; ITERATIONS: a solve stopped at the iteration budget)."""
+    out: dict[str, Any] = {
+        "base_z_m": float(np.asarray(state.xpos[i, base_body, 2])),
+        "base_up_z": float(np.asarray(state.xmat[i, base_body, 2, 2])),
+    }
+    if impl == "warp":
+        from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
+
+        bits = int(np.asarray(state._impl.overflow[i]).ravel()[0])
+        out["overflow"] = [f.name for f in OverflowType if f.value and f.name != "ALL"
+                           and bits & f.value == f.value]  # fmt: skip
+    return out
 
 
 def run_condition(
@@ -338,7 +359,7 @@ def run_mjx(
 
     steps_done, k = 0, 0
     ever_bad = np.zeros(num_envs, bool)
-    t0 = time.perf_counter()
+    t0 = last_log = time.perf_counter()
     while steps_done < env_steps:
         if k and k % episode_steps == 0:
             key, kr = jax.random.split(key)
@@ -363,10 +384,20 @@ def run_mjx(
             what = "warning" if huge[i] else "nan" if nonfinite[i] else "gap"
             worst.append(
                 {"episode": k // episode_steps, "env": int(i), "step": k % episode_steps,
-                 "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i))}
+                 "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i)),
+                 **pose_and_flags(state, int(i), lay.base_body, impl)}
             )  # fmt: skip
         steps_done += num_envs
         k += 1
+        if time.perf_counter() - last_log >= PROGRESS_EVERY_S:
+            # a run cut by a time limit writes no record: its log still tells how far it got
+            last_log = time.perf_counter()
+            log(
+                f"  {steps_done:,} env steps, {steps_done / (last_log - t0):,.0f}/s: "
+                f"{counts['nan_count']} NaN, {counts['warning_count']} bad QACC, "
+                f"{counts['gap_steps_over_limit']} gap steps, "
+                f"max {counts['max_loop_gap_mm']:.2f} mm"
+            )
     wall = time.perf_counter() - t0
     rec["failures"] = worst
     _summary(rec, counts, steps_done, wall)
