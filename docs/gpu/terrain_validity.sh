@@ -24,16 +24,16 @@ s = mujoco.MjSpec.from_file("models/mjcf/scene.xml")
 s.option.iterations = s.option.ls_iterations = 50
 open("models/mjcf/_scene_iter50.xml", "w").write(s.to_xml())
 EOF
-step warp-rough 170 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
+step warp-rough 170 python -m scorpion_mjx.bench.validity --engine warp --num-envs "${NUM_ENVS:-1024}" --env-steps 1048576 \
   --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain, floor plane under the patch"
-step warp-steps 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 --env-steps 1048576 \
+step warp-steps 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs "${NUM_ENVS:-1024}" --env-steps 1048576 \
   --terrain steps --out "$R/validity-warp-steps.json" --note "MuJoCo Warp on the step field, floor plane under the patch"
 step mjx-rough 170 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 2048 --env-steps 1048576 \
   --terrain rough --out "$R/validity-mjx-rough.json" --note "MJX-JAX on rough terrain, floor plane under the patch"
 # the solver-budget diagnosis, only where the rough run had loop-gap events
 if python -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["gap_steps_over_limit"] == 0)' \
     "$R/validity-warp-rough.json" 2>/dev/null; then
-  step warp-rough-iter50 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs 1024 \
+  step warp-rough-iter50 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs "${NUM_ENVS:-1024}" \
     --env-steps 1048576 --terrain rough --model models/mjcf/_scene_iter50.xml \
     --out "$R/validity-warp-rough-iter50.json" \
     --note "MuJoCo Warp on rough terrain, the scene with 50 / 50 solver iterations (diagnosis)"

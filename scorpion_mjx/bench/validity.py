@@ -303,11 +303,22 @@ def run_mjx(
     t0 = time.perf_counter()
     mj = warp_ready_model(base) if impl == "warp" else base
     model = mjx.put_model(mj, impl=impl)
+    warmup = None
     if impl == "warp":
         from scorpion_mjx.envs.physics_mjx import _quiet_iteration_limit
 
         model = _quiet_iteration_limit(model)
-        data0 = mjx.make_data(mj, impl="warp", **warp_buffer_sizes(mj, num_envs))
+        sizes = warp_buffer_sizes(mj, num_envs)
+        data0 = mjx.make_data(mj, impl="warp", **sizes)
+        # MuJoCo Warp's modules built in parallel, as training does (envs/warp_warmup.py):
+        # the heightfield kernels alone take ~1 min each on one GPU, one after another
+        from types import SimpleNamespace
+
+        from scorpion_mjx.envs import warp_warmup
+
+        phys = SimpleNamespace(impl="warp", warp_sizes=sizes, warp_worlds=num_envs, model=model)
+        phys.mj_model = mj
+        warmup = warp_warmup.start(phys, log)
     else:
         data0 = mjx.make_data(model, impl=impl)
     site_a, site_b = jnp.asarray(lay.site_a), jnp.asarray(lay.site_b)
@@ -348,6 +359,10 @@ def run_mjx(
     rec["compile_s"] = time.perf_counter() - compiled_at
     rec["setup_s"] = compiled_at - t0
     log(f"  compiled in {rec['compile_s']:.1f}s")
+    if warmup is not None:
+        warmup.join()
+        rec["warp_warmup"] = warmup.summary()
+        log("  " + warmup.describe())
 
     counts = {"nan_count": 0, "warning_count": 0, "gap_steps_over_limit": 0, "max_loop_gap_mm": 0.0}
     worst: list[dict[str, Any]] = []
@@ -387,6 +402,7 @@ def run_mjx(
                  "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i)),
                  **pose_and_flags(state, int(i), lay.base_body, impl)}
             )  # fmt: skip
+            log("  event " + json.dumps(worst[-1]))  # in the log too, should the run be cut
         steps_done += num_envs
         k += 1
         if time.perf_counter() - last_log >= PROGRESS_EVERY_S:
