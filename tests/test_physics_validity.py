@@ -9,6 +9,8 @@ friction fix. MJX: a small randomized batch (slow: one JAX compile).
 from __future__ import annotations
 
 import json
+import os
+import signal
 import subprocess
 import sys
 
@@ -198,19 +200,34 @@ def test_validity_cli_writes_a_benchmark_record(tmp_path):
 
 @pytest.mark.slow
 def test_randomized_worlds_in_mjx(monkeypatch):
-    """No NaN, no bad acceleration, every loop under 1 mm; and the record names the world of
-    each gap event (counted here from 0.05 mm, so that there are some to name)."""
+    """No NaN, no bad acceleration, every loop under 1 mm; the record names the world of each
+    gap event (counted here from 0.05 mm, so that there are some to name); and a SIGTERM (what
+    ``timeout`` sends) in the stepping loop ends the run with its record, marked incomplete."""
     pytest.importorskip("jax")
     monkeypatch.setattr(V, "GAP_LIMIT_M", 5e-5)
+    monkeypatch.setattr(V, "PROGRESS_EVERY_S", 0.0)  # a progress line after every control step
+    lines = []
+
+    def log_and_cut(text: str) -> None:
+        lines.append(text)
+        if " env steps, " in text and text.strip().startswith("120 "):
+            os.kill(os.getpid(), signal.SIGTERM)  # after 30 control steps of 4 envs
+
+    monkeypatch.setattr(V, "log", log_and_cut)
+    before = signal.getsignal(signal.SIGTERM)
     rec = V.run_mjx(
         scene_path(),
         num_envs=4,
-        env_steps=4 * 30,
+        env_steps=4 * 1000,
         episode_steps=30,
         motor_speed=RATED,
         terrain="none",
         seed=2,
     )
+    assert rec["stopped_by"] == "SIGTERM" and rec["complete"] is False
+    assert rec["env_steps"] == 4 * 30 and rec["env_steps_requested"] == 4000
+    assert any("SIGTERM: stopped at 120 of 4,000 env steps" in t for t in lines)
+    assert signal.getsignal(signal.SIGTERM) is before  # the loop's handler is gone again
     assert rec["nan_count"] == 0 and rec["warning_count"] == 0
     assert rec["max_loop_gap_mm"] < 1.0
     assert rec["gap_steps_over_limit"] > 0 and len(rec["failures"]) == min(

@@ -16,6 +16,12 @@
 # rough), then the 50 / 50-iteration copy only if the rough run had loop-gap events. Each
 # failure in a record now says where the robot was (base height, up axis) and which MuJoCo
 # Warp overflow flags its world had raised (HFIELD, ITERATIONS, ...).
+# 2026-12-25 (one H200): the rough run spent its 170 s building modules one by one (two
+# heightfield kernels ~58 s each), the step field stopped at 461,824 env steps (1 gap step,
+# 3.12 mm), MJX-JAX at 319,488 (0 events). Since: the benchmark builds Warp's modules in
+# parallel (the training warm-up), a step cut by its timeout (SIGTERM) still writes its record
+# (complete: false), and MuJoCo Warp runs NUM_ENVS envs (default 1,024, which ran that day;
+# 4,096 is untried since the buffer fix).
 # Usage (after call 1, carry .gpuwB): TOTAL=560 bash docs/gpu/terrain_validity.sh
 source docs/gpu/lib.sh
 python - <<'EOF'
@@ -28,7 +34,7 @@ step warp-rough 170 python -m scorpion_mjx.bench.validity --engine warp --num-en
   --terrain rough --out "$R/validity-warp-rough.json" --note "MuJoCo Warp on rough terrain, floor plane under the patch"
 step warp-steps 120 python -m scorpion_mjx.bench.validity --engine warp --num-envs "${NUM_ENVS:-1024}" --env-steps 1048576 \
   --terrain steps --out "$R/validity-warp-steps.json" --note "MuJoCo Warp on the step field, floor plane under the patch"
-step mjx-rough 170 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 2048 --env-steps 1048576 \
+step mjx-rough 250 python -m scorpion_mjx.bench.validity --engine mjx --num-envs 2048 --env-steps 1048576 \
   --terrain rough --out "$R/validity-mjx-rough.json" --note "MJX-JAX on rough terrain, floor plane under the patch"
 # the solver-budget diagnosis, only where the rough run had loop-gap events
 if python -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["gap_steps_over_limit"] == 0)' \

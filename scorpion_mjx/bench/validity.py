@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -187,6 +188,31 @@ def run_condition(
     return {"warnings": int(warn.number), "finite": finite, "max_loop_gap_mm": gap * 1e3}
 
 
+class StopOnSignal:
+    """While a stepping loop runs, SIGTERM (what ``timeout`` sends) ends it after the current
+    control step, so a run cut by its time limit still writes its record, marked incomplete.
+    Only around the loop: while JAX or MuJoCo Warp compiles, a Python handler would run only
+    once the compile returned, so there the default stays (the process ends at once)."""
+
+    def __init__(self) -> None:
+        self.signal: str | None = None
+        self._previous: Any = None
+
+    def _on_signal(self, signum: int, frame: Any) -> None:
+        self.signal = signal.Signals(signum).name
+
+    def __enter__(self) -> StopOnSignal:
+        try:
+            self._previous = signal.signal(signal.SIGTERM, self._on_signal)
+        except ValueError:  # not the main thread: no handler, the default stays
+            self._previous = None
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGTERM, self._previous)
+
+
 def _summary(rec: dict[str, Any], counts: dict[str, Any], env_steps: int, wall: float) -> None:
     rec.update(counts)
     rec["env_steps"] = int(env_steps)
@@ -265,6 +291,8 @@ def run_mujoco(
     wall = time.perf_counter() - t0
     rec["failures"] = worst[:20]
     _summary(rec, counts, steps_done, wall)
+    rec["env_steps_requested"] = int(env_steps)
+    rec["complete"] = steps_done >= env_steps
     rec["peak_mem_bytes"], rec["peak_mem_kind"] = peak_memory(use_jax=False)
     return rec
 
@@ -375,48 +403,55 @@ def run_mjx(
     steps_done, k = 0, 0
     ever_bad = np.zeros(num_envs, bool)
     t0 = last_log = time.perf_counter()
-    while steps_done < env_steps:
-        if k and k % episode_steps == 0:
-            key, kr = jax.random.split(key)
-            keys = jax.random.split(kr, num_envs)
-            batched, _ = sc.domain_randomize(model, keys, spec, robot)
-            state = vinit(model, lay.start_qpos(rng.uniform(size=(num_envs, 3))))
-            ever_bad[:] = False
-        actions = rng.uniform(-1.0, 1.0, size=(num_envs, 3))
-        state, gap, huge, nonfinite = vstep(batched, state, lay.controls(actions, motor_speed))
-        gap, huge, nonfinite = np.asarray(gap), np.asarray(huge), np.asarray(nonfinite)
-        new_bad = (huge | nonfinite) & ~ever_bad
-        counts["warning_count"] += int((huge & new_bad).sum())
-        counts["nan_count"] += int((nonfinite & ~huge & new_bad).sum())
-        ever_bad |= huge | nonfinite
-        ok = ~ever_bad
-        if ok.any():
-            counts["max_loop_gap_mm"] = max(counts["max_loop_gap_mm"], float(gap[ok].max()) * 1e3)
-        over = ok & (gap >= GAP_LIMIT_M)
-        counts["gap_steps_over_limit"] += int(over.sum())
-        # which worlds: the first 20 events, each with its env's draws (to re-run it alone)
-        for i in np.flatnonzero(new_bad | over)[: max(0, 20 - len(worst))]:
-            what = "warning" if huge[i] else "nan" if nonfinite[i] else "gap"
-            worst.append(
-                {"episode": k // episode_steps, "env": int(i), "step": k % episode_steps,
-                 "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i)),
-                 **pose_and_flags(state, int(i), lay.base_body, impl)}
-            )  # fmt: skip
-            log("  event " + json.dumps(worst[-1]))  # in the log too, should the run be cut
-        steps_done += num_envs
-        k += 1
-        if time.perf_counter() - last_log >= PROGRESS_EVERY_S:
-            # a run cut by a time limit writes no record: its log still tells how far it got
-            last_log = time.perf_counter()
-            log(
-                f"  {steps_done:,} env steps, {steps_done / (last_log - t0):,.0f}/s: "
-                f"{counts['nan_count']} NaN, {counts['warning_count']} bad QACC, "
-                f"{counts['gap_steps_over_limit']} gap steps, "
-                f"max {counts['max_loop_gap_mm']:.2f} mm"
-            )
+    with StopOnSignal() as stop:
+        while steps_done < env_steps and stop.signal is None:
+            if k and k % episode_steps == 0:
+                key, kr = jax.random.split(key)
+                keys = jax.random.split(kr, num_envs)
+                batched, _ = sc.domain_randomize(model, keys, spec, robot)
+                state = vinit(model, lay.start_qpos(rng.uniform(size=(num_envs, 3))))
+                ever_bad[:] = False
+            actions = rng.uniform(-1.0, 1.0, size=(num_envs, 3))
+            state, gap, huge, nonfinite = vstep(batched, state, lay.controls(actions, motor_speed))
+            gap, huge, nonfinite = np.asarray(gap), np.asarray(huge), np.asarray(nonfinite)
+            new_bad = (huge | nonfinite) & ~ever_bad
+            counts["warning_count"] += int((huge & new_bad).sum())
+            counts["nan_count"] += int((nonfinite & ~huge & new_bad).sum())
+            ever_bad |= huge | nonfinite
+            ok = ~ever_bad
+            if ok.any():
+                worst_gap_mm = float(gap[ok].max()) * 1e3
+                counts["max_loop_gap_mm"] = max(counts["max_loop_gap_mm"], worst_gap_mm)
+            over = ok & (gap >= GAP_LIMIT_M)
+            counts["gap_steps_over_limit"] += int(over.sum())
+            # which worlds: the first 20 events, each with its env's draws (to re-run it alone)
+            for i in np.flatnonzero(new_bad | over)[: max(0, 20 - len(worst))]:
+                what = "warning" if huge[i] else "nan" if nonfinite[i] else "gap"
+                worst.append(
+                    {"episode": k // episode_steps, "env": int(i), "step": k % episode_steps,
+                     "what": what, "gap_mm": float(gap[i]) * 1e3, "scenario": world(int(i)),
+                     **pose_and_flags(state, int(i), lay.base_body, impl)}
+                )  # fmt: skip
+                log("  event " + json.dumps(worst[-1]))  # in the log too, should the run be cut
+            steps_done += num_envs
+            k += 1
+            if time.perf_counter() - last_log >= PROGRESS_EVERY_S:
+                # the log tells how far a run got even where the process is killed outright
+                last_log = time.perf_counter()
+                log(
+                    f"  {steps_done:,} env steps, {steps_done / (last_log - t0):,.0f}/s: "
+                    f"{counts['nan_count']} NaN, {counts['warning_count']} bad QACC, "
+                    f"{counts['gap_steps_over_limit']} gap steps, "
+                    f"max {counts['max_loop_gap_mm']:.2f} mm"
+                )
     wall = time.perf_counter() - t0
     rec["failures"] = worst
     _summary(rec, counts, steps_done, wall)
+    rec["env_steps_requested"] = int(env_steps)
+    rec["complete"] = steps_done >= env_steps
+    if stop.signal is not None:
+        rec["stopped_by"] = stop.signal
+        log(f"  {stop.signal}: stopped at {steps_done:,} of {env_steps:,} env steps")
     rec["peak_mem_bytes"], rec["peak_mem_kind"] = peak_memory(use_jax=True)
     return rec
 
@@ -487,6 +522,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     rec["argv"] = list(argv) if argv is not None else sys.argv[1:]
     keys = (
         "env_steps",
+        "complete",
         "nan_count",
         "warning_count",
         "gap_steps_over_limit",
@@ -497,7 +533,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.out:
         Path(args.out).write_text(json.dumps([rec], indent=1) + "\n")
         log(f"wrote {args.out}")
-    return 0 if rec["valid"] else 1
+    # a run stopped short checked fewer env steps than asked: not a pass
+    return 0 if rec["valid"] and rec["complete"] else 1
 
 
 if __name__ == "__main__":
