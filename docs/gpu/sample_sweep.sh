@@ -7,7 +7,7 @@
 # The first run starts alone and the rest STAGGER s later (default 40), so that MuJoCo Warp's
 # modules are built once, into the kernel cache the others then load from, not by six
 # processes at once.
-# Usage: TOTAL=560 SETTINGS="kl bonus" bash docs/gpu/sample_sweep.sh   (carry .gpuwB)
+# Usage: TOTAL=560 SETTINGS="base bonus" bash docs/gpu/sample_sweep.sh   (carry .gpuwB)
 source docs/gpu/lib.sh
 declare -A ARGS=(
   [u10]="--unroll-length 10"                                   # twice the updates per env step
@@ -21,7 +21,7 @@ declare -A ARGS=(
 CONFIRM=${CONFIRM-4,5}
 l=$(left); W=$(( l - 20 ))
 first=1
-for k in ${SETTINGS:-kl bonus}; do
+for k in ${SETTINGS:-base bonus}; do
   for s in 0 1 2; do
     # shellcheck disable=SC2086  # ARGS[k] is a list of options
     timeout "$l" python train.py --seed "$s" --runs-root "$R/runs" --name "sweep-$k-s$s" ${ARGS[$k]} \
