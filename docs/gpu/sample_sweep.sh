@@ -19,7 +19,9 @@ declare -A ARGS=(
   [base]=""                                                    # the fast preset as it is
 )
 CONFIRM=${CONFIRM-4,5}
-l=$(left); W=$(( l - 20 ))
+# each run stops 90 s before the call ends: its last criterion checks (~70 s with the confirm
+# seeds on 2 workers) and its export (timings.json) must fit
+l=$(left); W=$(( l - 90 ))
 first=1
 for k in ${SETTINGS:-base bonus}; do
   for s in 0 1 2; do
@@ -28,7 +30,7 @@ for k in ${SETTINGS:-base bonus}; do
       --criterion-workers "${WORKERS:-2}" --criterion-confirm-seeds "$CONFIRM" --no-evaluate \
       --max-wall-s "$W" > "$R/sweep-$k-s$s.log" 2>&1 &
     log "started sweep-$k-s$s: ${ARGS[$k]}"
-    if [ "$first" = 1 ]; then first=0; sleep "${STAGGER:-40}"; l=$(left); W=$(( l - 20 )); fi
+    if [ "$first" = 1 ]; then first=0; sleep "${STAGGER:-40}"; l=$(left); W=$(( l - 90 )); fi
   done
 done
 while [ "$(jobs -r | wc -l)" -gt 1 ]; do sleep 20; pack; done
