@@ -1,9 +1,11 @@
-"""The robot turned over, its base's top face 1 mm above a flat heightfield (the step field at
-0.1 mm), motors still: C MuJoCo against MuJoCo Warp (the CPU device will do). Prints how deep
-the base box dips below z = 0, the largest loop gap, and Warp's overflow flags
-(docs/physics_validity.md, 2026-12-25). Run: python docs/gpu_terrain_validity/flipped.py"""
+"""The robot rolled by ROLL degrees about its long axis (180: turned over, 90: on its side),
+its base box 1 mm above a flat heightfield (the step field at 0.1 mm), motors still: C MuJoCo
+against MuJoCo Warp (the CPU device will do). Prints how deep the base box dips below z = 0,
+the largest loop gap, and Warp's overflow flags (docs/physics_validity.md, 2026-12-25).
+Run: python docs/gpu_terrain_validity/flipped.py [ROLL]"""
 
 import json
+import sys
 import time
 from types import SimpleNamespace
 
@@ -25,6 +27,7 @@ from scorpion_mjx.envs.physics_mjx import (
 from scorpion_mjx.paths import scene_path
 
 SUBSTEPS = 300  # 2 s
+ROLL_DEG = float(sys.argv[1]) if len(sys.argv) > 1 else 180.0
 
 m = sc.load_mj_model(scene_path(), sc.StepField(height_cm=0.01))
 m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
@@ -45,11 +48,11 @@ def loop_gap(site_xpos: np.ndarray) -> float:
     return float(np.sqrt((g * g).sum(1)).max())
 
 
-# the home pose turned over about x, moved to (0.3, 0.3), its lowest box corner at z = 1 mm
+# the home pose rolled about x, moved to (0.3, 0.3), its lowest box corner at z = 1 mm
 a = lay.qadr
 q0 = lay.home_qpos.copy()
 flip, turned = np.zeros(4), np.zeros(4)
-mujoco.mju_axisAngle2Quat(flip, np.array([1.0, 0.0, 0.0]), np.pi)
+mujoco.mju_axisAngle2Quat(flip, np.array([1.0, 0.0, 0.0]), np.deg2rad(ROLL_DEG))
 mujoco.mju_mulQuat(turned, flip, q0[a + 3 : a + 7])
 q0[a + 3 : a + 7] = turned
 q0[a : a + 2] = [0.3, 0.3]
