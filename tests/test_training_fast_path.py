@@ -463,6 +463,38 @@ def test_train_records_come_from_swept_runs_and_render_in_the_benchmarks_page(tm
         record.build_record(tmp_path / "fast-s3", cache="hot")
 
 
+def test_runs_that_fell_short_or_were_cut_are_records_too(tmp_path):
+    """A run whose in-run check never met the criterion needs no sweep, and one cut before
+    timings.json takes its compile time and env steps from its other files; a run whose check
+    met the criterion still needs the sweep (its unseen seeds)."""
+    from scorpion_mjx.bench import report
+    from scorpion_mjx.training import record
+
+    run = _swept_run(tmp_path, None)
+    (run / "sweep" / "sweep.json").unlink()
+    (run / "timings.json").unlink()
+    (run / "criterion").mkdir()
+    checks = [{"step": 655_360 * (i + 1), "converged": c} for i, c in enumerate([3, 21, 17])]
+    check = {"spec": {"seed": 1}, "hit": None, "checks": checks}
+    (run / "criterion" / "criterion.json").write_text(json.dumps(check))
+    (run / "compile_log.json").write_text(json.dumps({"jax_total_s": 41.5, "jax_events": []}))
+    (run / "progress.csv").write_text("env_steps,wall_s\n655360,60.1\n1966080,75.5\n")
+    rec = record.build_record(run, cache="cold")
+    assert rec["status"] == "not met" and rec["cut"] is True
+    assert rec["time_to_criterion_s"] is None and rec["env_steps"] is None
+    assert rec["converged_select"] == 21 and rec["converged_unseen"] == []
+    assert rec["compile_s"] == 41.5 and rec["env_steps_trained"] == 1_966_080
+    assert rec["run_wall_s"] == 75.5 and report.validate_record(rec) == []
+    out = tmp_path / "short.json"
+    assert record.main([str(run), "--cache", "cold", "--out", str(out)]) == 0
+    page = report.render_markdown([], None, [], report.load([out]))
+    assert "| 3 | cold | not met by 1,966,080 env steps (run cut) | 41.5 | - |" in page
+    check["hit"] = {"step": 1_966_080, "process_s": 75.0}
+    (run / "criterion" / "criterion.json").write_text(json.dumps(check))
+    with pytest.raises(record.RecordError, match="met the criterion; sweep it first"):
+        record.build_record(run, cache="cold")
+
+
 def test_progress_lines_come_in_the_first_interval_without_brax_evals(tmp_path):
     """With Brax's evals off (the GPU presets' setting, also run on CPUs) Brax never calls
     progress_fn at step 0; the first interval must still print its progress lines (a run

@@ -604,6 +604,12 @@ after `python -m scorpion_mjx.evaluation.sweep RUN_DIR`.
 """
 
 
+def _not_met(rec: dict[str, Any]) -> str:
+    trained = rec.get("env_steps_trained")
+    text = f"not met by {trained:,} env steps" if isinstance(trained, int) else "not met"
+    return text + (" (run cut)" if rec.get("cut") else "")
+
+
 def train_table(records: list[dict[str, Any]]) -> str:
     """Markdown rows of train records, oldest first."""
     head = (
@@ -617,7 +623,7 @@ def train_table(records: list[dict[str, Any]]) -> str:
         lines.append(
             f"| {str(r.get('timestamp', ''))[:10]} | {r.get('device')} | {r.get('preset')} | "
             f"{r.get('impl')} | {r.get('seed')} | {r.get('cache')} | "
-            + (f"{t:.0f} s" if isinstance(t, int | float) else "not met")
+            + (f"{t:.0f} s" if isinstance(t, int | float) else _not_met(r))
             + f" | {_secs(r.get('compile_s'))} | "
             + (f"{r['env_steps']:,}" if r.get("env_steps") else "-")
             + f" | {' + '.join(f'{c}/25' for c in unseen)} | {r.get('source', '?')} |"

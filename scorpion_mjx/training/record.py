@@ -64,15 +64,63 @@ def _checkpoint_process_s(run_dir: Path, step: int) -> float | None:
     return json.loads(meta.read_text()).get("process_s")
 
 
+def _last_progress_row(run_dir: Path) -> dict[str, str]:
+    """The last row of the run's progress.csv ({} if it has none)."""
+    import csv
+
+    path = run_dir / "progress.csv"
+    if not path.is_file():
+        return {}
+    rows = list(csv.DictReader(path.read_text().splitlines()))
+    return rows[-1] if rows else {}
+
+
+def _number(text: str | None) -> float | None:
+    try:
+        return float(text) if text not in (None, "") else None
+    except ValueError:
+        return None
+
+
+def _unmet_sweep(run_dir: Path) -> dict[str, Any]:
+    """A sweep's fields for a run whose in-run criterion check never met the criterion: the
+    selection seed's best count, no pick, no unseen seeds (nothing to report them on)."""
+    check = _json(run_dir / "criterion" / "criterion.json", "sweep it first: python -m "
+                  "scorpion_mjx.evaluation.sweep RUN_DIR")  # fmt: skip
+    if check.get("hit") is not None:
+        raise RecordError(
+            f"{run_dir}: its criterion check met the criterion; sweep it first (the unseen "
+            "seeds): python -m scorpion_mjx.evaluation.sweep RUN_DIR"
+        )
+    counts = [c.get("converged") for c in check.get("checks") or [] if isinstance(c, dict)]
+    best = max((c for c in counts if isinstance(c, int)), default=None)
+    return {
+        "criterion_met": False,
+        "env_steps_to_criterion": None,
+        "report_converged": [],
+        "report_seeds": [],
+        "select_seed": (check.get("spec") or {}).get("seed"),
+        "pick": {"select": {"converged": best}},
+    }
+
+
 def build_record(run_dir: str | Path, *, cache: str, note: str = "") -> dict[str, Any]:
-    """The train record of one finished, swept run."""
+    """The train record of one swept run. Two kinds of run give a record without the usual
+    files, so that runs which fell short are benchmark records too: one whose in-run criterion
+    check (criterion/criterion.json) never met the criterion needs no sweep (status "not met",
+    no unseen seeds), and one cut before it wrote timings.json (a machine taken back, a time
+    limit) takes its compile time from compile_log.json and its last env steps from
+    progress.csv (``cut``: true)."""
     if cache not in CACHES:
         raise RecordError(f"cache must be one of {CACHES}, got {cache!r}")
     run_dir = Path(run_dir)
     config = _json(run_dir / "config.json", "is this a training run directory?")
-    timings = _json(run_dir / "timings.json", "the run has not finished")
-    sweep = _json(run_dir / "sweep" / "sweep.json", "sweep it first: python -m "
-                  "scorpion_mjx.evaluation.sweep RUN_DIR")  # fmt: skip
+    cut = not (run_dir / "timings.json").is_file()
+    timings = {} if cut else _json(run_dir / "timings.json", "the run has not finished")
+    if (run_dir / "sweep" / "sweep.json").is_file():
+        sweep = _json(run_dir / "sweep" / "sweep.json", "the sweep's result")
+    else:
+        sweep = _unmet_sweep(run_dir)
     train = config.get("train", {})
     impl = (config.get("mjx_impl") or {}).get("impl") or train.get("backend")
     devices = config.get("devices", {})
@@ -85,10 +133,20 @@ def build_record(run_dir: str | Path, *, cache: str, note: str = "") -> dict[str
     criterion = None
     if (run_dir / "criterion" / "criterion.json").is_file():
         criterion = json.loads((run_dir / "criterion" / "criterion.json").read_text()).get("hit")
+    if process_s is None and step and criterion and criterion.get("step") == step:
+        process_s = criterion.get("process_s")  # the checkpoints were not kept
+    if cut:
+        last = _last_progress_row(run_dir)
+        timings = {
+            "compile_s": compile_log.get("jax_total_s"),
+            "wall_s": _number(last.get("wall_s")),
+            "env_steps": int(_number(last.get("env_steps")) or 0) or None,
+        }
     return {
         "engine": "train",
         "label": f"train.py --preset {train.get('preset')} ({impl})",
         "status": "ok" if sweep.get("criterion_met") else "not met",
+        "cut": cut,
         "preset": train.get("preset"),
         "impl": impl,
         "seed": train.get("seed"),
@@ -140,7 +198,9 @@ def main(argv: list[str] | None = None) -> int:
         description="Write the time-to-criterion records of swept training runs as one JSON "
         "file for docs/benchmarks/.",
     )
-    ap.add_argument("run_dirs", nargs="+", help="training run directories (swept)")
+    ap.add_argument(
+        "run_dirs", nargs="+", help="training run directories (swept, or never met in-run)"
+    )
     ap.add_argument("--cache", required=True, choices=CACHES, help="compilation caches were")
     ap.add_argument("--note", default="", help="text kept with each record")
     ap.add_argument("--out", required=True, type=Path, help="JSON file to write")
@@ -154,9 +214,12 @@ def main(argv: list[str] | None = None) -> int:
     args.out.write_text(json.dumps(records, indent=1) + "\n")
     for r in records:
         t = r["time_to_criterion_s"]
+        trained = r.get("env_steps_trained")
         print(
             f"{r['run_dir']}: seed {r['seed']}, {r['impl']}, "
             + (f"criterion at {r['env_steps']:,} env steps, {t:.1f}s" if t else "criterion not met")
+            + (f" by {trained:,} env steps" if not t and trained else "")
+            + (" (cut before timings.json)" if r.get("cut") else "")
             + f"; unseen {r['converged_unseen']}"
         )
     print(f"wrote {args.out}")
