@@ -11,7 +11,6 @@ import time
 import mujoco
 import numpy as np
 
-from scorpion_mjx import scenarios as sc
 from scorpion_mjx import task
 from scorpion_mjx.bench import validity as V
 from scorpion_mjx.paths import scene_path
@@ -32,12 +31,7 @@ events = []
 done = 0
 t0 = time.time()
 while done < env_steps:
-    parts = sc.sample(spec, rng)
-    m = base.__copy__()
-    sc.apply_to_mj_model(m, parts)
-    d = mujoco.MjData(m)
-    d.qpos[:] = lay.start_qpos(rng.uniform(size=(1, 3)))[0]
-    mujoco.mj_forward(m, d)
+    parts, m, d = V.draw_world(base, lay, spec, rng)
     for k in range(50):
         d.ctrl[:] = lay.controls(rng.uniform(-1, 1, size=(1, 3)), 5.0)[0]
         step_max = collections.Counter()

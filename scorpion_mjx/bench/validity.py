@@ -228,6 +228,20 @@ def _summary(rec: dict[str, Any], counts: dict[str, Any], env_steps: int, wall: 
     )
 
 
+def draw_world(
+    base: mujoco.MjModel, lay: Layout, spec: tuple[sc.Uniform, ...], rng: np.random.Generator
+) -> tuple[list[Any], mujoco.MjModel, mujoco.MjData]:
+    """One C MuJoCo world of the benchmark: scenarios drawn from ``spec``, applied to a copy
+    of ``base``, the robot at a random start (``rng`` draws the scenarios, then the start)."""
+    parts = sc.sample(spec, rng)
+    m = base.__copy__()
+    sc.apply_to_mj_model(m, parts)
+    d = mujoco.MjData(m)
+    d.qpos[:] = lay.start_qpos(rng.uniform(size=(1, 3)))[0]
+    mujoco.mj_forward(m, d)
+    return parts, m, d
+
+
 def run_mujoco(
     model_path: str | Path,
     num_envs: int,
@@ -254,12 +268,7 @@ def run_mujoco(
         for _ in range(num_envs):
             if steps_done >= env_steps:
                 break
-            parts = sc.sample(spec, rng)
-            m = base.__copy__()
-            sc.apply_to_mj_model(m, parts)
-            d = mujoco.MjData(m)
-            d.qpos[:] = lay.start_qpos(rng.uniform(size=(1, 3)))[0]
-            mujoco.mj_forward(m, d)
+            parts, m, d = draw_world(base, lay, spec, rng)
             env_gap = 0.0
             failed = None
             for k in range(episode_steps):
@@ -344,8 +353,9 @@ def run_mjx(
 
         from scorpion_mjx.envs import warp_warmup
 
-        phys = SimpleNamespace(impl="warp", warp_sizes=sizes, warp_worlds=num_envs, model=model)
-        phys.mj_model = mj
+        phys = SimpleNamespace(
+            impl="warp", warp_sizes=sizes, warp_worlds=num_envs, model=model, mj_model=mj
+        )
         warmup = warp_warmup.start(phys, log)
     else:
         data0 = mjx.make_data(model, impl=impl)
